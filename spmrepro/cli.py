@@ -42,6 +42,9 @@ def cli():
 
 def _register():
     """Attach each stage's command group (imported here so `spmrepro --help` stays light)."""
+    from .linear.cli import linear
+
+    cli.add_command(linear)
 
 
 _register()

@@ -1,0 +1,108 @@
+"""The `spmrepro linear` contract through click's CliRunner, bad input included."""
+import json
+
+import pytest
+from click.testing import CliRunner
+
+from spmrepro.cli import cli
+
+POINT = ["linear", "point", "--kernel", "gaussian", "--h-over-dx", "1.2", "--beta", "0.1", "--xi", "1",
+         "--kx", "0.4", "--ky", "0"]
+MODE_KEYS = {"omega2", "phase_velocity", "exact_phase_velocity", "ratio", "stable", "compressible"}
+
+
+def run(args):
+    return CliRunner().invoke(cli, args, catch_exceptions=False)
+
+
+def test_point_json_contract():
+    result = run(POINT + ["--json"])
+    assert result.exit_code == 0
+    out = json.loads(result.output)
+    assert set(out) == {"kernel", "h_over_dx", "beta", "xi", "kx", "ky", "formulation", "norm", "modes"}
+    assert set(out["modes"]) == {"fast", "slow"}
+    for mode in out["modes"].values():
+        assert set(mode) == MODE_KEYS
+    slow = out["modes"]["slow"]
+    assert slow["compressible"] and slow["stable"]
+    assert slow["ratio"] == pytest.approx(slow["phase_velocity"] / slow["exact_phase_velocity"])
+    assert out["modes"]["fast"]["omega2"] >= slow["omega2"]
+
+
+def test_unstable_mode_has_null_velocity():
+    args = ["linear", "point", "--kernel", "cubic", "--h-over-dx", "1.2", "--beta", "0.1", "--xi", "0.4",
+            "--kx", "1", "--ky", "0", "--json"]
+    out = json.loads(run(args).output)
+    unstable = [m for m in out["modes"].values() if not m["stable"]]
+    assert unstable and all(m["phase_velocity"] is None and m["ratio"] is None for m in unstable)
+
+
+def test_exact_zero_speed_gives_null_ratio():
+    args = ["linear", "point", "--kernel", "gaussian", "--h-over-dx", "2", "--beta", "0.1", "--xi", "1",
+            "--kx", "0", "--ky", "0.1", "--json"]
+    slow = json.loads(run(args).output)["modes"]["slow"]
+    assert slow["exact_phase_velocity"] == 0 and slow["ratio"] is None
+
+
+def test_points_matches_point(tmp_path):
+    requests = [
+        {"kernel": "gaussian", "h_over_dx": 1.2, "beta": 0.1, "xi": 1, "kx": 0.4, "ky": 0},
+        {"kernel": "cubic", "h_over_dx": 1.0, "beta": 0.01, "xi": 0.5, "kx": 0.2, "ky": 0.3, "formulation": "morris"},
+        {"kernel": "gaussian", "h_over_dx": 1.2, "beta": 0.1, "xi": 1, "kx": 0.1, "ky": 0.1, "norm": "dx2"},
+    ]
+    path = tmp_path / "in.json"
+    path.write_text(json.dumps(requests))
+    result = run(["linear", "points", "--input", str(path), "--json"])
+    assert result.exit_code == 0
+    out = json.loads(result.output)
+    assert len(out) == 3 and out[1]["formulation"] == "morris" and out[2]["norm"] == "dx2"
+    assert out[0] == json.loads(run(POINT + ["--json"]).output)
+
+
+@pytest.mark.parametrize("change,needle", [
+    (("--kernel", "spline"), "kernel"),
+    (("--h-over-dx", "0"), "h_over_dx"),
+    (("--h-over-dx", "-1"), "h_over_dx"),
+    (("--beta", "-0.1"), "beta"),
+    (("--xi", "1.5"), "xi"),
+    (("--kx", "1.2"), "kx"),
+    (("--ky", "-3"), "ky"),
+    (("--h-over-dx", "abc"), "--h-over-dx"),
+])
+def test_bad_point_input(change, needle):
+    args = list(POINT)
+    i = args.index(change[0])
+    args[i + 1] = change[1]
+    result = CliRunner().invoke(cli, args + ["--json"])
+    assert result.exit_code == 2
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and change[1] in lines[0]
+    assert "Traceback" not in result.output
+
+
+def test_zero_wavevector_is_rejected():
+    args = list(POINT)
+    args[args.index("--kx") + 1] = "0"
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code == 2 and "k = 0" in result.output
+
+
+@pytest.mark.parametrize("content,needle", [
+    ("[{\"kernel\": ", "not valid JSON"),
+    ("{\"kernel\": \"cubic\"}", "JSON list"),
+    ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5}]", "input[0]: missing key 'ky'"),
+    ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0, \"q\": 1}]", "unknown key 'q'"),
+    ("[{\"kernel\": \"nope\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0}]", "input[0]: kernel"),
+    ("[{\"kernel\": \"cubic\", \"h_over_dx\": \"1\", \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0}]", "h_over_dx must be a number"),
+])
+def test_bad_points_file(tmp_path, content, needle):
+    path = tmp_path / "in.json"
+    path.write_text(content)
+    result = CliRunner().invoke(cli, ["linear", "points", "--input", str(path), "--json"])
+    assert result.exit_code == 2 and needle in result.output
+    assert len(result.output.strip().splitlines()) == 1
+
+
+def test_missing_points_file(tmp_path):
+    result = CliRunner().invoke(cli, ["linear", "points", "--input", str(tmp_path / "none.json")])
+    assert result.exit_code == 2 and "not found" in result.output
