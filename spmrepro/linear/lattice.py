@@ -57,10 +57,14 @@ def kernel_on_lattice(kernel_name: str, h_over_dx: float) -> KernelOnLattice:
     safe_r = np.where(centre, 1.0, r)
     ex, ey = rx / safe_r, ry / safe_r
     dw_over_r = np.where(centre, 0.0, dw / safe_r)
-    hess = lambda ea, eb, delta: np.where(centre, 0.0, d2w * ea * eb + dw_over_r * (delta - ea * eb))
+
+    def hessian(ea, eb, delta):
+        """d_mu d_nu W = W'' e_mu e_nu + (W'/r)(delta_mu_nu - e_mu e_nu); zero at r = 0, where 1 - e^{-ik.r} = 0."""
+        return np.where(centre, 0.0, d2w * ea * eb + dw_over_r * (delta - ea * eb))
+
     return KernelOnLattice(
         offsets=offsets, W=w, dWx=dw * ex, dWy=dw * ey,
-        dWxx=hess(ex, ex, 1.0), dWxy=hess(ex, ey, 0.0), dWyy=hess(ey, ey, 1.0),
+        dWxx=hessian(ex, ex, 1.0), dWxy=hessian(ex, ey, 0.0), dWyy=hessian(ey, ey, 1.0),
     )
 
 
