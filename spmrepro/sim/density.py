@@ -1,0 +1,90 @@
+"""Summation density, smoothing length and the grad-h factor Omega (paper eq 6; spec §4).
+
+rho_a = sum_b m_b W_ab(h_a) (self term included), h_a = h_fact (m_a / rho_a)^(1/2),
+Omega_a = 1 + h_a / (2 rho_a) sum_b m_b dW_ab(h_a)/dh_a   (d = 2).
+Per particle a safeguarded Newton-Raphson on f(h) = m (h_fact/h)^2 - rho(h): every iterate is
+kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or Omega <= 0, is
+replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS. Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
+"""
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numba import prange
+
+from ..kernels import shape, shape_dh
+
+JIT = dict(cache=True, error_model="numpy")
+MAX_ITERATIONS = 60
+NEWTON_ITERATIONS = 10  # then bisection only
+
+CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
+
+
+@numba.njit(inline="always")
+def _sums(a, h, x, m, start, nbr, kid, cnorm):
+    """rho(h) and d rho/dh for particle a at smoothing length h."""
+    inv_h = 1.0 / h
+    w = m[a] * shape(kid, 0.0)
+    dw = m[a] * shape_dh(kid, 0.0, 2)
+    for k in range(start[a], start[a + 1]):
+        b = nbr[k]
+        dx = x[a, 0] - x[b, 0]
+        dy = x[a, 1] - x[b, 1]
+        s = math.sqrt(dx * dx + dy * dy) * inv_h
+        w += m[b] * shape(kid, s)
+        dw += m[b] * shape_dh(kid, s, 2)
+    return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
+
+
+@numba.njit(parallel=True, **JIT)
+def solve_density(n_real, x, m, h, hs, start, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status):
+    """Fill rho, omega and (if variable_h) h for the real particles, in place.
+
+    h holds the initial guess on entry; hs is the search length of the neighbour list (h may not exceed
+    it: status NEEDS_WIDER_SEARCH asks the caller to rebuild the list). status[a] = CONVERGED,
+    NEEDS_WIDER_SEARCH or NOT_CONVERGED; returns the largest iteration count.
+    """
+    iterations = np.zeros(n_real, dtype=np.int64)
+    for a in prange(n_real):
+        if not variable_h:
+            rho[a], _ = _sums(a, h[a], x, m, start, nbr, kid, cnorm)
+            omega[a] = 1.0
+            status[a] = CONVERGED
+            continue
+        target = m[a] * h_fact * h_fact
+        ha = min(h[a], hs[a])
+        lo = 0.0
+        hi = hs[a]
+        hi_tried = False
+        status[a] = NOT_CONVERGED
+        for it in range(MAX_ITERATIONS):
+            r, drdh = _sums(a, ha, x, m, start, nbr, kid, cnorm)
+            iterations[a] = it + 1
+            f = target / (ha * ha) - r
+            if f > 0.0:
+                lo = ha
+                if ha >= hs[a]:
+                    status[a] = NEEDS_WIDER_SEARCH
+                    break
+            else:
+                hi = ha
+                hi_tried = True
+            om = 1.0 + ha * drdh / (2.0 * r)
+            fprime = -2.0 * target / (ha * ha * ha) - drdh
+            step = -f / fprime if fprime < 0.0 else 0.0
+            if om > 0.0 and fprime < 0.0 and (abs(step) < tol * ha or hi - lo < tol * ha):
+                rho[a] = r
+                omega[a] = om
+                h[a] = ha
+                status[a] = CONVERGED
+                break
+            trial = ha + step
+            if om <= 0.0 or fprime >= 0.0 or not (lo < trial < hi) or it >= NEWTON_ITERATIONS:
+                trial = hs[a] if (not hi_tried and trial >= hi) else 0.5 * (lo + hi)
+            ha = trial
+        if status[a] != CONVERGED:
+            h[a] = ha
+    return iterations.max() if n_real > 0 else 0

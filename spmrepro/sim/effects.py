@@ -1,0 +1,99 @@
+"""The physics a scene can name, each a small object the engine composes (DESIGN.md "composed effects").
+
+Equation of state (spec §2): `Isothermal` (P = c^2 rho) or `Adiabatic` (P = (gamma-1) rho u, with the
+energy equation). Optional terms: `Cleaning` (Dedner hyperbolic/parabolic cleaning, spec §7),
+`TanhGravity` (g_x = -g0 tanh(x / scale), spec §11.3) and `Drag` (v <- (1 - f) v after each step,
+spec §8). A term that is not named is None and is never called.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+
+@dataclass(frozen=True)
+class Isothermal:
+    """P = c^2 rho; no energy equation."""
+
+    sound_speed: float = 1.0
+    adiabatic = False
+
+    def __post_init__(self):
+        if not self.sound_speed > 0:
+            raise InputError(f"physics.eos.sound_speed: must be positive, got {self.sound_speed!r}")
+
+    @property
+    def gamma(self) -> float:
+        """Index in c_s^2 = gamma P / rho (1 for isothermal gas)."""
+        return 1.0
+
+    def pressure(self, rho, u):
+        return self.sound_speed ** 2 * rho
+
+    def sound_speed2(self, rho, P):
+        return np.full_like(rho, self.sound_speed ** 2)
+
+
+@dataclass(frozen=True)
+class Adiabatic:
+    """P = (gamma - 1) rho u; du/dt from the pair loop (spec §5.3, §6.8)."""
+
+    gamma: float = 5.0 / 3.0
+    adiabatic = True
+
+    def __post_init__(self):
+        if not self.gamma > 1:
+            raise InputError(f"physics.eos.gamma: must exceed 1, got {self.gamma!r}")
+
+    def pressure(self, rho, u):
+        return (self.gamma - 1.0) * rho * u
+
+    def sound_speed2(self, rho, P):
+        return self.gamma * P / rho
+
+
+@dataclass(frozen=True)
+class Cleaning:
+    """Dedner cleaning: d psi/dt = -c_h^2 div B - psi / tau - psi div v / 2, tau = h / (sigma c_h) (spec §7).
+
+    c_h is the global maximum fast speed each step (spec §7 CHOICE); sigma = 0.3 (spec §7 CHOICE).
+    """
+
+    sigma: float = 0.3
+
+    def __post_init__(self):
+        if not self.sigma >= 0:
+            raise InputError(f"physics.cleaning.sigma: must be non-negative, got {self.sigma!r}")
+
+    def dpsi_dt(self, psi, c_h, h, div_B, div_v):
+        return -c_h * c_h * div_B - psi * self.sigma * c_h / h - 0.5 * psi * div_v
+
+
+@dataclass(frozen=True)
+class TanhGravity:
+    """External gravity g_x = -g0 tanh(x / scale) ([I15] Sec. 5.3: g0 = 2, scale = 1)."""
+
+    g0: float = 2.0
+    scale: float = 1.0
+
+    def acceleration(self, x, t):
+        g = np.zeros_like(x)
+        g[:, 0] = -self.g0 * np.tanh(x[:, 0] / self.scale)
+        return g
+
+
+@dataclass(frozen=True)
+class Drag:
+    """v <- (1 - fraction) v after each full step (spec §8 CHOICE for [I15]'s -0.005 v / dt)."""
+
+    fraction: float = 0.005
+
+    def __post_init__(self):
+        if not 0 <= self.fraction < 1:
+            raise InputError(f"physics.drag: must be in [0, 1), got {self.fraction!r}")
+
+    def apply(self, v):
+        v *= 1.0 - self.fraction

@@ -1,0 +1,190 @@
+"""Ghost images and the cell-list neighbour search (spec §9).
+
+Boundaries are realised by ghost particles appended after the N real ones:
+  periodic axis -> shifted copies (every image within the search width, so a box thinner than the
+                   kernel support, e.g. a strip a few rows high, is handled exactly);
+  wall axis     -> mirror images about the wall (normal velocity reversed; spec §9, [NDS] ibound=2).
+Corner ghosts are the products of both. Ghosts carry the parent's properties, so the pair loops see a
+plain set of positions and never apply a minimum image.
+
+The neighbour list is compressed-row: for real particle a, the neighbours are
+nbr[start[a]:start[a+1]], indices into the extended (real + ghost) arrays, chosen with the
+gather-and-scatter criterion r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search
+smoothing length >= h), so every pair sum is symmetric.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numba import prange
+
+from .state import PERIODIC, Box
+
+JIT = dict(cache=True, error_model="numpy")
+
+
+@numba.njit(**JIT)
+def _axis_images(xa, lo, hi, kind, width, out_c, out_flip):
+    """Images of one coordinate along one axis: returns the count; out_c[0] is the particle itself."""
+    out_c[0] = xa
+    out_flip[0] = 0
+    k = 1
+    if kind == PERIODIC:
+        length = hi - lo
+        reach = int(math.ceil(width / length))
+        for shift in range(-reach, reach + 1):
+            if shift == 0:
+                continue
+            c = xa + shift * length
+            if lo - width <= c < hi + width:
+                out_c[k] = c
+                out_flip[k] = 0
+                k += 1
+    else:
+        if xa - lo < width:
+            out_c[k] = 2.0 * lo - xa
+            out_flip[k] = 1
+            k += 1
+        if hi - xa < width:
+            out_c[k] = 2.0 * hi - xa
+            out_flip[k] = 1
+            k += 1
+    return k
+
+
+@numba.njit(**JIT)
+def _ghosts(x, lo, hi, kinds, width, count_only, parent, gx, flip):
+    n = x.shape[0]
+    maxk = 3
+    for axis in range(2):
+        if kinds[axis] == PERIODIC:
+            maxk = max(maxk, 2 * int(math.ceil(width / (hi[axis] - lo[axis]))) + 1)
+    cx = np.empty(maxk)
+    fx = np.empty(maxk, dtype=np.int8)
+    cy = np.empty(maxk)
+    fy = np.empty(maxk, dtype=np.int8)
+    g = 0
+    for a in range(n):
+        kx = _axis_images(x[a, 0], lo[0], hi[0], kinds[0], width, cx, fx)
+        ky = _axis_images(x[a, 1], lo[1], hi[1], kinds[1], width, cy, fy)
+        for i in range(kx):
+            for j in range(ky):
+                if i == 0 and j == 0:
+                    continue
+                if not count_only:
+                    parent[g] = a
+                    gx[g, 0] = cx[i]
+                    gx[g, 1] = cy[j]
+                    flip[g, 0] = fx[i]
+                    flip[g, 1] = fy[j]
+                g += 1
+    return g
+
+
+@dataclass
+class Ghosts:
+    """Ghost images: parent index (G,), position (G,2), mirror flags per axis (G,2) int8."""
+
+    parent: np.ndarray
+    x: np.ndarray
+    flip: np.ndarray
+
+    @property
+    def any_mirror(self) -> bool:
+        return bool(self.flip.any())
+
+
+def make_ghosts(x: np.ndarray, box: Box, width: float) -> Ghosts:
+    """Every periodic image and wall mirror of the real particles within `width` of the box."""
+    lo = np.array(box.lo, dtype=float)
+    hi = np.array(box.hi, dtype=float)
+    kinds = np.array(box.boundary, dtype=np.int64)
+    dummy_i = np.empty(0, dtype=np.int64)
+    dummy_x = np.empty((0, 2))
+    dummy_f = np.empty((0, 2), dtype=np.int8)
+    g = _ghosts(x, lo, hi, kinds, width, True, dummy_i, dummy_x, dummy_f)
+    parent = np.empty(g, dtype=np.int64)
+    gx = np.empty((g, 2))
+    flip = np.empty((g, 2), dtype=np.int8)
+    _ghosts(x, lo, hi, kinds, width, False, parent, gx, flip)
+    return Ghosts(parent, gx, flip)
+
+
+@numba.njit(**JIT)
+def _cell_sort(x, lo, cell, ncx, ncy):
+    n = x.shape[0]
+    cid = np.empty(n, dtype=np.int64)
+    counts = np.zeros(ncx * ncy + 1, dtype=np.int64)
+    for i in range(n):
+        ix = min(max(int((x[i, 0] - lo[0]) / cell), 0), ncx - 1)
+        iy = min(max(int((x[i, 1] - lo[1]) / cell), 0), ncy - 1)
+        cid[i] = ix * ncy + iy
+        counts[cid[i] + 1] += 1
+    start = np.cumsum(counts)
+    fill = start[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        order[fill[cid[i]]] = i
+        fill[cid[i]] += 1
+    return start, order
+
+
+@numba.njit(parallel=True, **JIT)
+def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, count_only, nbr_start, nbr):
+    counts = np.zeros(n_real, dtype=np.int64)
+    for a in prange(n_real):
+        xa = x[a, 0]
+        ya = x[a, 1]
+        ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
+        iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
+        k = 0 if count_only else nbr_start[a]
+        c = 0
+        for jx in range(max(ix - 1, 0), min(ix + 2, ncx)):
+            for jy in range(max(iy - 1, 0), min(iy + 2, ncy)):
+                cc = jx * ncy + jy
+                for p in range(start[cc], start[cc + 1]):
+                    b = order[p]
+                    if b == a:
+                        continue
+                    dx = xa - x[b, 0]
+                    dy = ya - x[b, 1]
+                    reach = radius * max(hs[a], hs[b])
+                    if dx * dx + dy * dy < reach * reach:
+                        if not count_only:
+                            nbr[k + c] = b
+                        c += 1
+        counts[a] = c
+    return counts
+
+
+@dataclass
+class NeighbourList:
+    """Compressed-row neighbour list of the real particles over the extended arrays."""
+
+    start: np.ndarray
+    nbr: np.ndarray
+
+    @property
+    def mean_count(self) -> float:
+        n = self.start.size - 1
+        return float(self.nbr.size) / max(n, 1)
+
+
+def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float) -> NeighbourList:
+    """All b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles."""
+    lo = x_ext.min(axis=0)
+    span = x_ext.max(axis=0) - lo
+    cell = radius * float(hs_ext.max())
+    ncx = max(1, int(span[0] / cell))
+    ncy = max(1, int(span[1] / cell))
+    start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
+    dummy_s = np.empty(0, dtype=np.int64)
+    counts = _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, True, dummy_s, dummy_s)
+    nbr_start = np.zeros(n_real + 1, dtype=np.int64)
+    np.cumsum(counts, out=nbr_start[1:])
+    nbr = np.empty(int(nbr_start[-1]), dtype=np.int64)
+    _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, False, nbr_start, nbr)
+    return NeighbourList(nbr_start, nbr)

@@ -1,0 +1,70 @@
+"""Pairwise Riemann problems of GSPM (spec §6.4, §6.5), as numba scalar functions.
+
+`total_pressure_star`: the compressive 1D problem along the pair axis, unknowns (rho, v_par) with
+total pressure P_t = P + B_perp^2/2 (HL units) and an effective index Gamma = rho c_perp^2 / P_t per
+side; the two-shock/rarefaction iteration of van Leer as written in [CW03] eqs 17-23 (spec §6.4).
+`alfven_star`: the method of characteristics for the transverse field and velocity (spec §6.5, HL).
+
+Convention (spec §6.2): particle b is the left state L, particle a the right state R, the axis points
+from b to a.
+"""
+from __future__ import annotations
+
+import math
+
+import numba
+
+RIEMANN_ITERATIONS = 5
+RELATIVE_TOLERANCE = 1e-6
+PRESSURE_FLOOR = 1e-12
+
+
+@numba.njit(inline="always")
+def _wave(x, c, gam):
+    """Lagrangian wave speed W_K and its slope Z_K at x = P*/P_K (spec §6.4)."""
+    if abs(x - 1.0) < 1e-10:
+        return c, c
+    if x >= 1.0:
+        w = c * math.sqrt(1.0 + (gam + 1.0) / (2.0 * gam) * (x - 1.0))
+        return w, 2.0 * w * w * w / (w * w + c * c)
+    if gam - 1.0 < 1e-6:
+        return c * (1.0 - x) / (-math.log(x)), c * x
+    e = (gam - 1.0) / (2.0 * gam)
+    return c * e * (1.0 - x) / (1.0 - x ** e), c * x ** (1.0 - e)
+
+
+@numba.njit(cache=True, inline="always")
+def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
+    """(P*, v*) of the compressive Riemann problem.
+
+    pl, pr: total pressures; vl, vr: velocities along the axis; cl, cr: Lagrangian impedances
+    C = rho c_perp; gl, gr: effective indices Gamma (1 for isothermal gas with B_perp = 0).
+    """
+    floor = PRESSURE_FLOOR * min(pl, pr)
+    p = max(floor, (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr))
+    wl, zl = _wave(p / pl, cl, gl)
+    wr, zr = _wave(p / pr, cr, gr)
+    vls = vl - (p - pl) / wl
+    vrs = vr + (p - pr) / wr
+    for _ in range(RIEMANN_ITERATIONS):
+        p_new = max(floor, p - zl * zr * (vrs - vls) / (zl + zr))
+        converged = abs(p_new - p) < RELATIVE_TOLERANCE * p
+        p = p_new
+        wl, zl = _wave(p / pl, cl, gl)
+        wr, zr = _wave(p / pr, cr, gr)
+        vls = vl - (p - pl) / wl
+        vrs = vr + (p - pr) / wr
+        if converged:
+            break
+    return p, (zl * vls + zr * vrs) / (zl + zr)
+
+
+@numba.njit(cache=True, inline="always")
+def alfven_star(rho_l, vperp_l, bperp_l, rho_r, vperp_r, bperp_r, sign_b):
+    """(v*_perp, B*_perp) from the Alfven characteristics (spec §6.5, HL units; sign_b = sign B_par)."""
+    sl = math.sqrt(rho_l)
+    sr = math.sqrt(rho_r)
+    inv = 1.0 / (sl + sr)
+    vs = (sl * vperp_l + sr * vperp_r + sign_b * (bperp_r - bperp_l)) * inv
+    bs = (sr * bperp_l + sl * bperp_r + sign_b * sl * sr * (vperp_r - vperp_l)) * inv
+    return vs, bs

@@ -1,0 +1,64 @@
+"""Pairwise Riemann solver and method of characteristics (spec §6.4, §6.5, §12 item 5)."""
+import math
+
+import pytest
+
+from spmrepro.sim.riemann import alfven_star, total_pressure_star
+
+
+def hydro_star(rho_l, v_l, p_l, rho_r, v_r, p_r, gamma):
+    """The solver with B_perp = 0: C = sqrt(gamma P rho), Gamma = gamma."""
+    return total_pressure_star(p_l, v_l, math.sqrt(gamma * p_l * rho_l), gamma,
+                               p_r, v_r, math.sqrt(gamma * p_r * rho_r), gamma)
+
+
+def test_sod_star_pressure():
+    p, v = hydro_star(1.0, 0.0, 1.0, 0.125, 0.0, 0.1, 1.4)
+    # textbook (Toro) Sod star state P* = 0.30313, u* = 0.92745; 5 iterations reach 1e-5 of it
+    assert p == pytest.approx(0.30313, abs=1e-5)
+    assert v == pytest.approx(0.92745, abs=1e-5)
+
+
+def test_inutsuka_tube_star_pressure():
+    p, _ = hydro_star(1.0, 0.0, 1.0, 0.5, 0.0, 0.2, 1.4)
+    assert p == pytest.approx(0.5099, abs=1e-4)  # [I02] quotes 0.5099
+
+
+def test_isothermal_mach4_collision():
+    # isothermal (Gamma = 1), c = 1, rho = 1, v = +-3.75: exact two-shock P* = 16, v* = 0 (spec §11.2)
+    p, v = total_pressure_star(1.0, 3.75, 1.0, 1.0, 1.0, -3.75, 1.0, 1.0)
+    assert p == pytest.approx(16.0, rel=1e-9)
+    assert v == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("left,right", [
+    ((1.0, 0.3, 1.0), (0.125, -0.2, 0.1)),
+    ((0.5, -1.0, 2.0), (2.0, 0.7, 0.3)),
+    ((1.0, 2.0, 1.0), (1.0, -2.0, 1.0)),
+])
+def test_left_right_symmetry(left, right):
+    """Swapping L and R and reversing the axis (v -> -v) gives the same P* and -v*."""
+    p1, v1 = hydro_star(*left, *right, 1.4)
+    rl, vl, pl = left
+    rr, vr, pr = right
+    p2, v2 = hydro_star(rr, -vr, pr, rl, -vl, pl, 1.4)
+    assert p2 == pytest.approx(p1, rel=1e-12)
+    assert v2 == pytest.approx(-v1, rel=1e-12, abs=1e-14)
+
+
+def test_uniform_state_is_fixed_point():
+    p, v = total_pressure_star(2.5, 0.1, 1.3, 1.4, 2.5, 0.1, 1.3, 1.4)
+    assert p == pytest.approx(2.5, rel=1e-14)
+    assert v == pytest.approx(0.1, rel=1e-14)
+
+
+@pytest.mark.parametrize("sign_b", [1.0, -1.0])
+def test_moc_returns_upwind_state_of_simple_alfven_wave(sign_b):
+    """A wave moving in +e has v_perp = -s_B B_perp / sqrt(rho) (HL); the star state is the L state."""
+    rho = 1.7
+    b_l, b_r = 0.4, -0.9
+    v_l = -sign_b * b_l / math.sqrt(rho)
+    v_r = -sign_b * b_r / math.sqrt(rho)
+    vs, bs = alfven_star(rho, v_l, b_l, rho, v_r, b_r, sign_b)
+    assert bs == pytest.approx(b_l, rel=1e-14)
+    assert vs == pytest.approx(v_l, rel=1e-14)
