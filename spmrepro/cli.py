@@ -46,6 +46,10 @@ def _register():
 
     cli.add_command(linear)
 
+    from .sim.cli import simulate
+
+    cli.add_command(simulate)
+
 
 _register()
 

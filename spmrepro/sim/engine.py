@@ -76,14 +76,16 @@ class Rates:
 class Engine:
     """Evolves a `State` in a `Box` under `Physics`."""
 
-    def __init__(self, state: State, box: Box, physics: Physics):
+    def __init__(self, state: State, box: Box, physics: Physics, rates: Rates | None = None):
+        """`rates`: those of the step that produced `state` (a resumed run), so the next step is exactly
+        the one the uninterrupted run would take (its rates were evaluated at the predicted v, b, u, psi)."""
         self.state = state
         self.box = box
         self.physics = physics
         self.radius = physics.kernel.support
         self.cnorm = physics.kernel.norm(2)
         box.wrap(state.x)
-        self.rates = self.evaluate()
+        self.rates = self.evaluate() if rates is None else rates
         self.dt = self.timestep(self.rates)
 
     # -- one right-hand side -------------------------------------------------------------------------

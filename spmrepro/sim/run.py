@@ -1,0 +1,133 @@
+"""Running a scene to its end time: progress, checkpoints, resume, and the output files.
+
+Output directory layout:
+  snapshot.npz    final particles (x, v, B in Gaussian units, rho, P, u, psi, h, omega, m,
+                  h|div B|/|B|), per-step diagnostics as history_<name> arrays, and the scene YAML
+  summary.json    scene name, parameters, steps, wall time, first and last diagnostics
+  checkpoint.npz  engine state every run.checkpoint_every steps (written atomically: a crash or a
+                  guard stop leaves the last good one); `resume=True` continues from it
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+from dataclasses import fields
+from pathlib import Path
+
+import click
+import numpy as np
+import yaml
+
+from ..errors import InputError
+from .engine import Engine, Rates
+from .scene import Scene
+from .state import State, hl_to_gauss
+
+CHECKPOINT = "checkpoint.npz"
+SNAPSHOT = "snapshot.npz"
+SUMMARY = "summary.json"
+
+
+def config_digest(cfg: dict) -> str:
+    """Fingerprint of everything but the `run` section (so a resumed run may be extended)."""
+    physics_only = {k: v for k, v in cfg.items() if k != "run"}
+    return hashlib.sha256(yaml.safe_dump(physics_only, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _atomic_savez(path: Path, **arrays) -> None:
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(tmp, **arrays)
+    os.replace(tmp, path)
+
+
+def _history_arrays(history: list[dict]) -> dict[str, np.ndarray]:
+    return {f"history_{k}": np.array([d[k] for d in history]) for k in history[0]} if history else {}
+
+
+def save_checkpoint(path: Path, engine: Engine, history: list[dict], digest: str) -> None:
+    """State, the rates of the last evaluation (needed to continue bit for bit), history, config digest."""
+    arrays = {f"state_{k}": a for k, a in engine.state.arrays().items()}
+    arrays.update({f"rates_{f.name}": getattr(engine.rates, f.name) for f in fields(Rates)})
+    _atomic_savez(path, **arrays, t=engine.state.t, step=engine.state.step, digest=digest,
+                  **_history_arrays(history))
+
+
+def load_checkpoint(path: Path, digest: str) -> tuple[State, Rates, list[dict]]:
+    if not path.is_file():
+        raise InputError(f"--resume: no checkpoint at {path}")
+    with np.load(path) as data:
+        if str(data["digest"]) != digest:
+            raise InputError(f"--resume: checkpoint {path} was written by a different scene config")
+        state = State(**{k[len("state_"):]: data[k] for k in data.files if k.startswith("state_")},
+                      t=float(data["t"]), step=int(data["step"]))
+        rates = Rates(**{f.name: data[f"rates_{f.name}"] for f in fields(Rates)})
+        for name in ("c_h", "neighbours"):
+            setattr(rates, name, float(getattr(rates, name)))
+        rates.density_iterations = int(rates.density_iterations)
+        keys = [k[len("history_"):] for k in data.files if k.startswith("history_")]
+        n = len(data[f"history_{keys[0]}"]) if keys else 0
+        history = [{k: data[f"history_{k}"][i].item() for k in keys} for i in range(n)]
+    return state, rates, history
+
+
+def _json_safe(d: dict) -> dict:
+    return {k: (v if not isinstance(v, float) or np.isfinite(v) else None) for k, v in d.items()}
+
+
+def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool | None = None) -> dict:
+    """Run `scene` to run.t_end (or run.max_steps) writing into `output`; returns the summary dict."""
+    output = Path(output)
+    digest = config_digest(scene.config)
+    history: list[dict] = []
+    rates = None
+    if resume:
+        scene.state, rates, history = load_checkpoint(output / CHECKPOINT, digest)
+    output.mkdir(parents=True, exist_ok=True)
+    wall0 = time.perf_counter()
+    engine = Engine(scene.state, scene.box, scene.physics, rates)
+    if not history:
+        history.append(engine.diagnostics())
+    s, run = engine.state, scene.run
+    show = sys.stderr.isatty() if progress is None else progress
+    resolution = 1000
+    with open(os.devnull, "w") as devnull, click.progressbar(
+            length=resolution, label=scene.name, file=sys.stderr if show else devnull, show_eta=True) as bar:
+        done = int(resolution * s.t / run.t_end)
+        bar.update(done)
+        while s.t < run.t_end * (1 - 1e-12) and s.step < run.max_steps:
+            engine.step(min(engine.dt, run.t_end - s.t))
+            history.append(engine.diagnostics())
+            if s.step % run.checkpoint_every == 0:
+                save_checkpoint(output / CHECKPOINT, engine, history, digest)
+            now = min(int(resolution * s.t / run.t_end), resolution)
+            bar.update(now - done)
+            done = now
+    wall = time.perf_counter() - wall0
+    save_checkpoint(output / CHECKPOINT, engine, history, digest)
+    r = engine.rates
+    B = s.B
+    B2 = (B * B).sum(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        div_err = np.where(B2 > 0, s.h * np.abs(r.div_B) / np.sqrt(B2), 0.0)
+    _atomic_savez(output / SNAPSHOT, x=s.x, v=s.v, B=hl_to_gauss(B), rho=s.rho, P=r.P, u=s.u, psi=s.psi, h=s.h,
+                  omega=s.omega, m=s.m, div_B_error=div_err, t=s.t, step=s.step,
+                  scene=yaml.safe_dump(scene.config, sort_keys=False), **_history_arrays(history))
+    summary = {
+        "name": scene.name,
+        "config_digest": digest,
+        "particles": int(s.n),
+        "steps": int(s.step),
+        "t": float(s.t),
+        "finished": bool(s.t >= run.t_end * (1 - 1e-12)),
+        "wall_seconds_this_session": wall,
+        "first": _json_safe(history[0]),
+        "last": _json_safe(history[-1]),
+        "scene": scene.config,
+    }
+    tmp = output / (SUMMARY + ".tmp")
+    tmp.write_text(json.dumps(summary, indent=2) + "\n")
+    os.replace(tmp, output / SUMMARY)
+    return summary

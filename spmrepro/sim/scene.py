@@ -1,0 +1,281 @@
+"""Scene configs: one YAML file per particle run, turned into (Box, State, Physics, RunSettings).
+
+Every problem is an InputError whose message names the key path and the bad value, raised before
+anything is written. Keys (defaults in brackets; B in Gaussian units, converted to HL inside):
+
+  name: str                                   [file stem]
+  kernel: truncated-gaussian | gaussian | cubic | quintic | wendland-c2 | wendland-c4   [truncated-gaussian]
+  h_fact: float > 0                           [1.2]
+  variable_h: bool                            [true]
+  box: {lo: [x, y], hi: [x, y], boundary: [periodic|wall, periodic|wall]}   [periodic, periodic]
+  particles: {lattice: [nx, ny]}              (required)
+  physics:
+    eos: {kind: isothermal, sound_speed: c} | {kind: adiabatic, gamma: g}   [isothermal, c = 1]
+    dissipation: central | artificial | riemann                              [riemann]
+    xi: float in [0, 1]                                                      [1.0]
+    second_order: bool (riemann reconstruction, spec §6.3)                   [true]
+    cleaning: {sigma: float} | false                                         [false]
+    gravity: {g0: float, scale: float} | false  (g_x = -g0 tanh(x/scale))    [false]
+    drag: float in [0, 1) | false                                            [false]
+    alpha: [viscosity, resistivity, conductivity]  (artificial only)         [1, 1, 1]
+  initial:
+    density: float > 0                        [1.0]
+    pressure: float > 0                       (adiabatic only; isothermal P = c^2 rho)  [1.0]
+    velocity: [vx, vy]                        [0, 0]
+    magnetic_field: {B: [Bx, By]} | {beta: float > 0}  (beta: B along x, 8 pi P / B^2)   [B = 0]
+    pressure_disc: {radius: r, pressure: P, centre: [x, y]}   (adiabatic blast)        [none]
+    plane_wave: {amplitude: A, wavevector: [kx, ky]}  (dv = A sin(k.x) k/|k|, k in units of 2 pi / box)  [none]
+  run:
+    t_end: float > 0                          (required)
+    max_steps: int > 0                        [1000000]
+    courant: float in (0, 1]                  [0.3]
+    force_factor: float > 0                   [0.25]
+    checkpoint_every: int > 0                 [100]
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..errors import InputError
+from ..kernels import get_kernel
+from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
+from .engine import Physics
+from .forces import STRESS_KINDS
+from .state import BOUNDARY_KINDS, Box, State, gauss_to_hl, uniform_state
+
+TOP_KEYS = {"name", "kernel", "h_fact", "variable_h", "box", "particles", "physics", "initial", "run"}
+PHYSICS_KEYS = {"eos", "dissipation", "xi", "second_order", "cleaning", "gravity", "drag", "alpha"}
+INITIAL_KEYS = {"density", "pressure", "velocity", "magnetic_field", "pressure_disc", "plane_wave"}
+RUN_KEYS = {"t_end", "max_steps", "courant", "force_factor", "checkpoint_every"}
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    t_end: float
+    max_steps: int = 1_000_000
+    checkpoint_every: int = 100
+
+
+@dataclass
+class Scene:
+    name: str
+    box: Box
+    state: State
+    physics: Physics
+    run: RunSettings
+    config: dict
+
+
+def read_scene_yaml(path) -> dict:
+    """Parse a scene file; missing or malformed files are one-line InputErrors."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"scene: file not found: {path}")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise InputError(f"scene: {path}: malformed YAML{where}: {problem}") from None
+    if not isinstance(data, dict):
+        raise InputError(f"scene: {path}: top level must be a mapping, got {type(data).__name__}")
+    data.setdefault("name", path.stem)
+    return data
+
+
+# -- small typed getters: each names the key path on error ---------------------------------------------
+def _section(cfg, key, allowed, where):
+    value = cfg.get(key, {})
+    if value is None:
+        value = {}
+    if not isinstance(value, dict):
+        raise InputError(f"{where}{key}: must be a mapping, got {value!r}")
+    unknown = sorted(set(value) - allowed)
+    if unknown:
+        raise InputError(f"{where}{key}.{unknown[0]}: unknown key")
+    return value
+
+
+def _number(cfg, key, where, default=None, lo=None, hi=None, lo_open=False, integer=False):
+    if key not in cfg:
+        if default is None:
+            raise InputError(f"{where}{key}: missing required key")
+        return default
+    value = cfg[key]
+    kind = int if integer else (int, float)
+    if isinstance(value, bool) or not isinstance(value, kind) or not math.isfinite(value):
+        raise InputError(f"{where}{key}: must be {'an integer' if integer else 'a number'}, got {value!r}")
+    if lo is not None and (value <= lo if lo_open else value < lo):
+        raise InputError(f"{where}{key}: must be {'>' if lo_open else '>='} {lo}, got {value!r}")
+    if hi is not None and value > hi:
+        raise InputError(f"{where}{key}: must be <= {hi}, got {value!r}")
+    return value
+
+
+def _vector(cfg, key, where, default=None, integer=False):
+    if key not in cfg:
+        if default is None:
+            raise InputError(f"{where}{key}: missing required key")
+        return default
+    value = cfg[key]
+    kind = int if integer else (int, float)
+    if (not isinstance(value, (list, tuple)) or len(value) != 2
+            or any(isinstance(c, bool) or not isinstance(c, kind) for c in value)):
+        raise InputError(f"{where}{key}: must be a list of two {'integers' if integer else 'numbers'}, got {value!r}")
+    return tuple(value)
+
+
+def _flag(cfg, key, where, default):
+    value = cfg.get(key, default)
+    if not isinstance(value, bool):
+        raise InputError(f"{where}{key}: must be true or false, got {value!r}")
+    return value
+
+
+def _optional_section(cfg, key, allowed, where):
+    """A mapping, or false/absent (returns None)."""
+    value = cfg.get(key, False)
+    if value is False or value is None:
+        return None
+    if not isinstance(value, dict):
+        raise InputError(f"{where}{key}: must be a mapping or false, got {value!r}")
+    unknown = sorted(set(value) - allowed)
+    if unknown:
+        raise InputError(f"{where}{key}.{unknown[0]}: unknown key")
+    return value
+
+
+def _eos(phys):
+    eos = _section(phys, "eos", {"kind", "sound_speed", "gamma"}, "physics.")
+    kind = eos.get("kind", "isothermal")
+    if kind == "isothermal":
+        if "gamma" in eos:
+            raise InputError("physics.eos.gamma: not used with kind: isothermal")
+        return Isothermal(_number(eos, "sound_speed", "physics.eos.", 1.0, lo=0, lo_open=True))
+    if kind == "adiabatic":
+        if "sound_speed" in eos:
+            raise InputError("physics.eos.sound_speed: not used with kind: adiabatic (set initial.pressure)")
+        return Adiabatic(_number(eos, "gamma", "physics.eos.", 5.0 / 3.0, lo=1, lo_open=True))
+    raise InputError(f"physics.eos.kind: {kind!r} is not one of isothermal, adiabatic")
+
+
+def _physics(cfg, run_cfg) -> Physics:
+    phys = _section(cfg, "physics", PHYSICS_KEYS, "")
+    dissipation = phys.get("dissipation", "riemann")
+    if dissipation not in STRESS_KINDS:
+        raise InputError(f"physics.dissipation: {dissipation!r} is not one of {', '.join(STRESS_KINDS)}")
+    cleaning = _optional_section(phys, "cleaning", {"sigma"}, "physics.")
+    gravity = _optional_section(phys, "gravity", {"g0", "scale"}, "physics.")
+    drag = phys.get("drag", False)
+    if drag is not False and drag is not None:
+        drag = Drag(_number(phys, "drag", "physics.", lo=0.0))
+    else:
+        drag = None
+    alpha = phys.get("alpha", (1.0, 1.0, 1.0))
+    if (not isinstance(alpha, (list, tuple)) or len(alpha) != 3
+            or any(isinstance(a, bool) or not isinstance(a, (int, float)) or a < 0 for a in alpha)):
+        raise InputError(f"physics.alpha: must be three non-negative numbers, got {alpha!r}")
+    return Physics(
+        kernel=get_kernel(cfg.get("kernel", "truncated-gaussian")),
+        eos=_eos(phys),
+        stress=STRESS_KINDS[dissipation],
+        xi=_number(phys, "xi", "physics.", 1.0, lo=0.0, hi=1.0),
+        h_fact=_number(cfg, "h_fact", "", 1.2, lo=0, lo_open=True),
+        variable_h=_flag(cfg, "variable_h", "", True),
+        second_order=_flag(phys, "second_order", "physics.", True),
+        cleaning=None if cleaning is None else Cleaning(_number(cleaning, "sigma", "physics.cleaning.", 0.3, lo=0.0)),
+        gravity=None if gravity is None else TanhGravity(
+            _number(gravity, "g0", "physics.gravity.", 2.0),
+            _number(gravity, "scale", "physics.gravity.", 1.0, lo=0, lo_open=True)),
+        drag=drag,
+        alpha=tuple(float(a) for a in alpha),
+        courant=_number(run_cfg, "courant", "run.", 0.3, lo=0, lo_open=True, hi=1.0),
+        force_factor=_number(run_cfg, "force_factor", "run.", 0.25, lo=0, lo_open=True),
+    )
+
+
+def _box(cfg) -> Box:
+    box = _section(cfg, "box", {"lo", "hi", "boundary"}, "")
+    lo = _vector(box, "lo", "box.", (-0.5, -0.5))
+    hi = _vector(box, "hi", "box.", (0.5, 0.5))
+    kinds = box.get("boundary", ["periodic", "periodic"])
+    if not isinstance(kinds, (list, tuple)) or len(kinds) != 2 or any(k not in BOUNDARY_KINDS for k in kinds):
+        raise InputError(f"box.boundary: must be two of {', '.join(BOUNDARY_KINDS)}, got {kinds!r}")
+    return Box(tuple(map(float, lo)), tuple(map(float, hi)), tuple(BOUNDARY_KINDS[k] for k in kinds))
+
+
+def _initial_state(cfg, box: Box, physics: Physics) -> State:
+    parts = _section(cfg, "particles", {"lattice"}, "")
+    nx, ny = _vector(parts, "lattice", "particles.", integer=True)
+    if nx < 1 or ny < 1:
+        raise InputError(f"particles.lattice: counts must be positive, got {[nx, ny]!r}")
+    init = _section(cfg, "initial", INITIAL_KEYS, "")
+    rho0 = _number(init, "density", "initial.", 1.0, lo=0, lo_open=True)
+    if physics.eos.adiabatic:
+        p0 = _number(init, "pressure", "initial.", 1.0, lo=0, lo_open=True)
+    else:
+        if "pressure" in init:
+            raise InputError("initial.pressure: not used with an isothermal eos (P = c^2 rho); set physics.eos.sound_speed")
+        p0 = physics.eos.sound_speed ** 2 * rho0
+    velocity = _vector(init, "velocity", "initial.", (0.0, 0.0))
+    field = _optional_section(init, "magnetic_field", {"B", "beta"}, "initial.")
+    B_gauss = (0.0, 0.0)
+    if field is not None:
+        if ("B" in field) == ("beta" in field):
+            raise InputError("initial.magnetic_field: give exactly one of B (Gaussian units) or beta")
+        if "B" in field:
+            B_gauss = _vector(field, "B", "initial.magnetic_field.")
+        else:
+            beta = _number(field, "beta", "initial.magnetic_field.", lo=0, lo_open=True)
+            B_gauss = (math.sqrt(8.0 * math.pi * p0 / beta), 0.0)
+    u0 = p0 / ((physics.eos.gamma - 1.0) * rho0) if physics.eos.adiabatic else 0.0
+    state = uniform_state(box, (nx, ny), rho0, physics.h_fact, velocity, gauss_to_hl(B_gauss), u0)
+    disc = _optional_section(init, "pressure_disc", {"radius", "pressure", "centre"}, "initial.")
+    if disc is not None:
+        if not physics.eos.adiabatic:
+            raise InputError("initial.pressure_disc: needs an adiabatic eos")
+        r0 = _number(disc, "radius", "initial.pressure_disc.", lo=0, lo_open=True)
+        p_in = _number(disc, "pressure", "initial.pressure_disc.", lo=0, lo_open=True)
+        centre = np.array(_vector(disc, "centre", "initial.pressure_disc.", (0.0, 0.0)), dtype=float)
+        inside = ((state.x - centre) ** 2).sum(axis=1) < r0 * r0
+        state.u[inside] = p_in / ((physics.eos.gamma - 1.0) * rho0)
+    wave = _optional_section(init, "plane_wave", {"amplitude", "wavevector"}, "initial.")
+    if wave is not None:
+        amp = _number(wave, "amplitude", "initial.plane_wave.")
+        n = np.array(_vector(wave, "wavevector", "initial.plane_wave."), dtype=float)
+        if not np.any(n):
+            raise InputError("initial.plane_wave.wavevector: must not be zero")
+        k = 2.0 * math.pi * n / box.length
+        phase = state.x @ k
+        state.v += amp * np.sin(phase)[:, None] * (k / np.linalg.norm(k))[None, :]
+    return state
+
+
+def build_scene(cfg: dict) -> Scene:
+    """Validate a parsed scene config and build everything a run needs."""
+    unknown = sorted(set(cfg) - TOP_KEYS)
+    if unknown:
+        raise InputError(f"{unknown[0]}: unknown key (scene keys: {', '.join(sorted(TOP_KEYS))})")
+    run_cfg = _section(cfg, "run", RUN_KEYS, "")
+    run = RunSettings(
+        t_end=_number(run_cfg, "t_end", "run.", lo=0, lo_open=True),
+        max_steps=_number(run_cfg, "max_steps", "run.", 1_000_000, lo=1, integer=True),
+        checkpoint_every=_number(run_cfg, "checkpoint_every", "run.", 100, lo=1, integer=True),
+    )
+    physics = _physics(cfg, run_cfg)
+    box = _box(cfg)
+    state = _initial_state(cfg, box, physics)
+    name = cfg.get("name", "scene")
+    if not isinstance(name, str) or not name:
+        raise InputError(f"name: must be a non-empty string, got {name!r}")
+    return Scene(name, box, state, physics, run, cfg)
+
+
+def load_scene(path) -> Scene:
+    return build_scene(read_scene_yaml(path))

@@ -1,0 +1,110 @@
+"""`spmrepro simulate`: a periodic box from YAML, outputs, checkpoint/resume, one-line input errors."""
+import json
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from spmrepro.cli import cli
+
+SCENE = {
+    "name": "tiny-box",
+    "kernel": "truncated-gaussian",
+    "box": {"lo": [-0.5, -0.5], "hi": [0.5, 0.5], "boundary": ["periodic", "periodic"]},
+    "particles": {"lattice": [12, 12]},
+    "physics": {"eos": {"kind": "adiabatic", "gamma": 1.4}, "dissipation": "riemann", "xi": 1.0,
+                "cleaning": {"sigma": 0.3}},
+    "initial": {"density": 1.0, "pressure": 1.0, "magnetic_field": {"beta": 0.5},
+                "pressure_disc": {"radius": 0.2, "pressure": 5.0}},
+    "run": {"t_end": 1.0, "max_steps": 12, "checkpoint_every": 4},
+}
+
+
+def write_scene(tmp_path, scene, name="scene.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(scene))
+    return path
+
+
+def simulate(*args):
+    return CliRunner().invoke(cli, ["simulate", *map(str, args), "--no-progress"])
+
+
+def test_simulate_writes_snapshot_summary_checkpoint(tmp_path):
+    out = tmp_path / "out"
+    result = simulate(write_scene(tmp_path, SCENE), "-o", out)
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["steps"] == 12 and summary["particles"] == 144
+    with np.load(out / "snapshot.npz") as snap:
+        assert snap["x"].shape == (144, 2)
+        assert np.all(snap["rho"] > 0)
+        assert len(snap["history_e_total"]) == 13  # initial state + 12 steps
+    assert (out / "checkpoint.npz").is_file()
+
+
+def test_resume_continues_bit_for_bit(tmp_path):
+    """Stopping at step 8 and resuming to 12 gives exactly the uninterrupted run."""
+    straight = tmp_path / "straight"
+    assert simulate(write_scene(tmp_path, SCENE), "-o", straight).exit_code == 0
+    interrupted = tmp_path / "interrupted"
+    first = dict(SCENE, run=dict(SCENE["run"], max_steps=8))
+    assert simulate(write_scene(tmp_path, first, "first.yaml"), "-o", interrupted).exit_code == 0
+    result = simulate(write_scene(tmp_path, SCENE), "-o", interrupted, "--resume")
+    assert result.exit_code == 0, result.output
+    with np.load(straight / "snapshot.npz") as a, np.load(interrupted / "snapshot.npz") as b:
+        for key in ("x", "v", "B", "u", "psi", "h", "history_e_total"):
+            np.testing.assert_array_equal(a[key], b[key])
+
+
+def test_resume_refuses_a_different_scene(tmp_path):
+    out = tmp_path / "out"
+    assert simulate(write_scene(tmp_path, SCENE), "-o", out).exit_code == 0
+    other = dict(SCENE, physics=dict(SCENE["physics"], xi=0.5))
+    result = simulate(write_scene(tmp_path, other, "other.yaml"), "-o", out, "--resume")
+    assert result.exit_code == 2
+    assert "different scene config" in result.stderr
+
+
+def test_resume_without_checkpoint(tmp_path):
+    result = simulate(write_scene(tmp_path, SCENE), "-o", tmp_path / "none", "--resume")
+    assert result.exit_code == 2 and "--resume: no checkpoint" in result.stderr
+
+
+def _set(scene, path, value):
+    scene = json.loads(json.dumps(scene))
+    node = scene
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return scene
+
+
+@pytest.mark.parametrize("path,value,message", [
+    (("kernel",), "spline", "kernel: unknown kernel 'spline'"),
+    (("physics", "dissipation"), "magic", "physics.dissipation: 'magic' is not one of"),
+    (("particles", "lattice"), [-4, 8], "particles.lattice: counts must be positive"),
+    (("physics", "xi"), 1.5, "physics.xi: must be <= 1.0"),
+    (("run", "t_end"), -1, "run.t_end: must be > 0"),
+    (("initial", "density"), "dense", "initial.density: must be a number"),
+    (("physics", "colour"), "blue", "physics.colour: unknown key"),
+    (("physics", "eos"), {"kind": "polytropic"}, "physics.eos.kind: 'polytropic' is not one of"),
+])
+def test_bad_scene_is_one_line_and_no_output(tmp_path, path, value, message):
+    out = tmp_path / "out"
+    result = simulate(write_scene(tmp_path, _set(SCENE, path, value)), "-o", out)
+    assert result.exit_code == 2
+    assert result.stderr.strip().count("\n") == 0 and message in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not out.exists()
+
+
+def test_malformed_yaml_and_missing_file(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("physics: {xi: [1\n")
+    result = simulate(bad, "-o", tmp_path / "out")
+    assert result.exit_code == 2 and "malformed YAML" in result.stderr and result.stderr.count("\n") == 1
+    result = simulate(tmp_path / "missing.yaml", "-o", tmp_path / "out")
+    assert result.exit_code == 2 and "file not found" in result.stderr
+    assert not (tmp_path / "out").exists()
