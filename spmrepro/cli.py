@@ -42,13 +42,19 @@ def cli():
 
 def _register():
     """Attach each stage's command group (imported here so `spmrepro --help` stays light)."""
+    from .checks.cli import check_command, claims_command, reference_group
+    from .figures.cli import figure_command, plot_command
     from .linear.cli import linear
+    from .linear.scans import scan_command
 
+    linear.add_command(scan_command)
     cli.add_command(linear)
 
     from .sim.cli import simulate
 
     cli.add_command(simulate)
+    for command in (plot_command, figure_command, reference_group, check_command, claims_command):
+        cli.add_command(command)
 
 
 _register()

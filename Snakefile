@@ -1,0 +1,26 @@
+# spmrepro pipeline: YAML config -> linear jobs (results/data) -> figures -> checks.
+# `snakemake --cores 2` builds everything below from config/config.yaml;
+# `snakemake --cores 2 --configfile config/quick.yaml` is the same pipeline at CI size;
+# `snakemake --cores 2 fig05` (or `spmrepro figure 5`) rebuilds one figure and only what it needs.
+# No science here: every rule calls the `spmrepro` CLI; helpers live in workflow/rules/common.smk.
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/linear.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/checks.smk"
+# The particle-simulation half (Figs 8-11) goes in workflow/rules/simulate.smk: include it here and
+# append its figure files to FIGURE_FILES (common.smk), and rule `all` and the benchmark merge pick them up.
+include: "workflow/rules/bench.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        FIGURE_FILES,
+        "results/claims.md",
+        "results/claims.json",
+        "results/reference/check.json",
+        "results/benchmarks.tsv",

@@ -1,0 +1,68 @@
+# The paper-resolution linear pipeline (default for `snakemake --cores 2`).
+# Validated at load time against workflow/schemas/config.schema.yaml. Wavenumbers in units of pi/dx,
+# rho0 = c = 1, beta = 8 pi P0 / B0^2. Each entry is one job -> results/data/<name>.npz.
+linear:
+  angle_xi1:              # Figs 1 (fast) and 2 (slow): |k| = 1e-3 pi/dx, xi = 1 (sec 4.1)
+    kind: angle
+    kernels: [gaussian, truncated-gaussian, cubic, quintic]
+    panels:               # (beta, h) = (0.1, dx), (0.01, dx), (0.1, 1.2 dx), (0.01, 1.2 dx)
+      - {beta: 0.1, h_over_dx: 1.0}
+      - {beta: 0.01, h_over_dx: 1.0}
+      - {beta: 0.1, h_over_dx: 1.2}
+      - {beta: 0.01, h_over_dx: 1.2}
+    xi: 1.0
+    k: 1.0e-3
+    n_theta: 181
+  angle_xi_half:          # Fig 3 (slow), and the fast mode's xi-independence claim of Fig 1
+    kind: angle
+    kernels: [gaussian, truncated-gaussian, cubic, quintic]
+    panels:
+      - {beta: 0.1, h_over_dx: 1.0}
+      - {beta: 0.01, h_over_dx: 1.0}
+      - {beta: 0.1, h_over_dx: 1.2}
+      - {beta: 0.01, h_over_dx: 1.2}
+    xi: 0.5
+    k: 1.0e-3
+    n_theta: 181
+  map_standard:           # Figs 4 (fast) and 5 (slow): Gaussian, beta = 0.1, h = 1.2 dx
+    kind: map
+    kernel: gaussian
+    h_over_dx: 1.2
+    beta: 0.1
+    xi: [1.0, 0.5]
+    n_grid: 200
+  map_morris:             # Fig 12: the Morris formulation (eq 36 has no xi; the value is ignored)
+    kind: map
+    kernel: gaussian
+    h_over_dx: 1.2
+    beta: 0.1
+    xi: [1.0]
+    n_grid: 200
+    formulation: morris
+  lines:                  # Fig 6: the paper names only the Gaussian; beta and h as in Fig 5 (assumed)
+    kind: line
+    kernel: gaussian
+    h_over_dx: 1.2
+    beta: 0.1
+    xi: [1.0, 0.5]
+    theta: [0.0, 0.05]
+    k_min: 0.002
+    n_k: 500
+  beta_scan:              # Fig 7: Gaussian, xi = 1, theta = 0; h = 1.2 dx assumed as in Figs 4-6
+    kind: beta
+    kernel: gaussian
+    h_over_dx: 1.2
+    xi: 1.0
+    theta: 0.0
+    beta_min: 1.0e-3
+    beta_max: 10.0
+    n_beta: 41
+    k_min: 0.002
+    n_k: 500
+  stability:              # eq 26, xi_min = (1 - beta)/2, checked for every kernel
+    kind: stability
+    kernels: [gaussian, truncated-gaussian, cubic, quintic]
+    h_over_dx: [1.0, 1.2]
+    beta: [0.1, 0.01, 0.001]
+    dxi: 0.01
+    n_grid: 50

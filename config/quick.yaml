@@ -1,0 +1,10 @@
+# CI-sized overrides of config/config.yaml: `snakemake --cores 2 --configfile config/quick.yaml`.
+# Snakemake merges these keys into the defaults; every job keeps its physics, only grids shrink.
+linear:
+  angle_xi1: {n_theta: 19}
+  angle_xi_half: {n_theta: 19}
+  map_standard: {n_grid: 40}
+  map_morris: {n_grid: 40}
+  lines: {n_k: 60, k_min: 0.01}
+  beta_scan: {n_beta: 7, n_k: 60, k_min: 0.01}
+  stability: {beta: [0.1, 0.01], h_over_dx: [1.2], n_grid: 12}

@@ -1,0 +1,1 @@
+"""Checks: stored reference numbers (`reference`) and the paper-claims table (`claims`)."""

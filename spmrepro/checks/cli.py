@@ -1,0 +1,62 @@
+"""CLI for the checks: `spmrepro reference update`, `spmrepro check`, `spmrepro claims`."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from . import reference as ref
+
+
+@click.group("reference")
+def reference_group():
+    """Stored reference numbers (results/reference/linear.json)."""
+
+
+@reference_group.command("update")
+@click.option("--data-dir", default="results/data", show_default=True, type=click.Path(file_okay=False),
+              help="Where the pipeline's data files are (build them with the full config first).")
+@click.option("--output", "-o", default=str(ref.REFERENCE_PATH), show_default=True, type=click.Path(dir_okay=False))
+def update_command(data_dir, output):
+    """Rewrite the stored reference numbers from our own data files."""
+    payload = ref.build_reference(data_dir)
+    ref.write_json(output, payload)
+    click.echo(f"wrote {len(payload['entries'])} reference numbers to {output}", err=True)
+
+
+@click.command("check")
+@click.option("--reference", "reference_path", default=str(ref.REFERENCE_PATH), show_default=True,
+              type=click.Path(dir_okay=False))
+@click.option("--report", default=None, type=click.Path(dir_okay=False), help="Also write a JSON summary here (on success).")
+def check_command(reference_path, report):
+    """Recompute every stored reference number; exit 1 listing each miss (id, stored, now, tolerance)."""
+    misses, n = ref.check(ref.read_reference(reference_path))
+    if misses:
+        for m in misses:
+            click.echo(f"MISS {m['id']}: stored {m['stored']!r}, now {m['now']!r}, tolerance {m['tolerance']}", err=True)
+        click.echo(f"spmrepro check: {len(misses)} of {n} reference numbers missed", err=True)
+        sys.exit(1)
+    if report:
+        ref.write_json(report, {"reference": reference_path, "checked": n, "misses": 0})
+    click.echo(f"spmrepro check: all {n} reference numbers reproduced", err=True)
+
+
+@click.command("claims")
+@click.argument("data", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--markdown", "markdown_path", default="results/claims.md", show_default=True, type=click.Path(dir_okay=False))
+@click.option("--json", "json_path", default="results/claims.json", show_default=True, type=click.Path(dir_okay=False))
+def claims_command(data, markdown_path, json_path):
+    """Build the paper-claims table from the DATA files (results/data/*.npz)."""
+    from ..linear.scans import load_scan
+    from .claims import build_claims, summary, write_claims
+
+    scans = {}
+    for path in data:
+        scan = load_scan(path)
+        scans[scan.name] = scan
+    rows = build_claims(scans)
+    write_claims(rows, [Path(p).name for p in data], markdown_path, json_path)
+    counts = summary(rows)
+    click.echo(f"claims: {counts['agrees']} agree, {counts['disagrees']} disagree, {counts['erratum']} errata -> "
+               f"{markdown_path}, {json_path}", err=True)

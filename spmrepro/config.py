@@ -1,0 +1,131 @@
+"""Load and validate the pipeline's YAML config; write output files atomically.
+
+The one schema is `workflow/schemas/config.schema.yaml`: snakemake's `validate()` checks the merged
+config against it when the pipeline loads, and this module checks a config file (or a single job
+section handed to `spmrepro linear scan`) against the same schema, so both report the same errors.
+Every error is an `InputError` whose message names the key path and the bad value.
+"""
+from __future__ import annotations
+
+import contextlib
+import copy
+import os
+import tempfile
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from .errors import InputError
+
+SCHEMA_PATH = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+
+
+def load_schema() -> dict:
+    """The pipeline's JSON schema (YAML on disk)."""
+    with open(SCHEMA_PATH) as fh:
+        return yaml.safe_load(fh)
+
+
+def read_yaml(path) -> dict:
+    """Parse one YAML file into a dict; a missing or malformed file is an InputError naming it."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"config: file not found: {path}")
+    try:
+        with open(path) as fh:
+            data = yaml.safe_load(fh)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise InputError(f"config: {path}: malformed YAML{where}: {problem}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise InputError(f"config: {path}: top level must be a mapping, got {type(data).__name__}")
+    return data
+
+
+def merge(base: dict, overrides: dict) -> dict:
+    """Recursive dict update, as snakemake merges `--configfile` overrides into the default config."""
+    out = copy.deepcopy(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _key(parts) -> str:
+    return ".".join(str(p) for p in parts if p != "") or "(top level)"
+
+
+def _message(error: jsonschema.ValidationError, prefix: str) -> str:
+    """'<key path>: <what is wrong>' for one schema violation, the key path starting at `prefix`."""
+    path = [prefix, *error.absolute_path]
+    if error.validator == "required":
+        missing = [k for k in error.validator_value if k not in error.instance]
+        return f"{_key(path + missing[:1])}: missing required key"
+    if error.validator == "additionalProperties":
+        extra = sorted(set(error.instance) - set(error.schema.get("properties", {})))
+        return f"{_key(path + extra[:1])}: unknown key"
+    if error.validator == "enum":
+        return f"{_key(path)}: {error.instance!r} is not one of {', '.join(map(str, error.validator_value))}"
+    return f"{_key(path)}: {error.message}"
+
+
+def _validate(instance, schema: dict, where: str = "", prefix: str = ""):
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(instance), key=lambda e: (len(e.absolute_path), list(map(str, e.absolute_path))))
+    if errors:
+        # The shallowest error first: a missing or unknown key is reported before what hangs below it.
+        raise InputError(f"{where + ': ' if where else ''}{_message(errors[0], prefix)}")
+
+
+def validate_config(config: dict, what: str = "config") -> dict:
+    """Check a whole (merged) config against the schema; return it unchanged."""
+    _validate(config, load_schema(), where=what)
+    return config
+
+
+def load_config(path=DEFAULT_CONFIG, overrides=()) -> dict:
+    """Read `path`, merge each overriding YAML file in order, validate, return the config."""
+    config = read_yaml(path)
+    for extra in overrides:
+        config = merge(config, read_yaml(extra))
+    return validate_config(config, what=str(path))
+
+
+def validate_job(spec: dict, name: str = "job") -> dict:
+    """Check one linear job section (a dict with `kind`) against its schema definition."""
+    if not isinstance(spec, dict):
+        raise InputError(f"{name}: a job must be a mapping, got {type(spec).__name__}")
+    schema = load_schema()
+    kind = spec.get("kind")
+    if kind not in ("angle", "map", "line", "beta", "stability"):
+        raise InputError(f"{name}.kind: {kind!r} is not one of angle, map, line, beta, stability")
+    sub = dict(schema["$defs"][kind])
+    sub["$defs"] = schema["$defs"]
+    _validate(spec, sub, prefix=name)
+    return spec
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path next to `path`; rename it onto `path` only if the block succeeds.
+
+    A failed job therefore never leaves a partial or corrupt output file behind.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)

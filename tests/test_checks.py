@@ -1,0 +1,125 @@
+"""Stored reference numbers and the claims table. `test_reference_numbers_reproduce` is CI's reference check."""
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from spmrepro.checks import claims as claims_module
+from spmrepro.checks import reference as ref
+from spmrepro.cli import cli
+from spmrepro.linear.errata import ERRATA
+
+ROOT = Path(__file__).resolve().parents[1]
+STORED = ROOT / "results" / "reference" / "linear.json"
+
+
+def run(args):
+    return CliRunner().invoke(cli, args)
+
+
+def test_reference_numbers_reproduce():
+    """CI runs `spmrepro check` on the committed reference file: every stored number must reproduce."""
+    result = run(["check", "--reference", str(STORED)])
+    assert result.exit_code == 0, result.output
+    assert "reference numbers reproduced" in result.output
+
+
+def test_reference_covers_every_figure():
+    entries = ref.read_reference(STORED)["entries"]
+    figures = {e["figure"] for e in entries}
+    assert figures == {"Figs 1, 2", "Fig 3", "Figs 4, 5", "Fig 12", "Fig 6", "Fig 7", "eq 26"}
+    assert all(e["rtol"] > 0 and "params" in e for e in entries)
+    kinds = {e["params"]["kind"] for e in entries}
+    assert kinds == {"point", "map_peak", "beta_max", "xi_min"}
+
+
+@pytest.fixture
+def small_reference(tmp_path):
+    """Three stored entries (a point, a map peak, a xi_min) so the perturbation tests stay fast."""
+    entries = ref.read_reference(STORED)["entries"]
+    pick = [next(e for e in entries if e["params"]["kind"] == kind) for kind in ("point", "map_peak", "xi_min")]
+    path = tmp_path / "linear.json"
+    path.write_text(json.dumps({"entries": pick}))
+    return path, pick
+
+
+def test_check_passes_on_unperturbed_subset(small_reference):
+    path, _ = small_reference
+    assert run(["check", "--reference", str(path)]).exit_code == 0
+
+
+def test_check_fails_listing_every_perturbed_number(small_reference, tmp_path):
+    path, pick = small_reference
+    perturbed = copy.deepcopy(pick)
+    perturbed[0]["value"] *= 1 + 1e-6
+    perturbed[2]["value"] += 1e-3
+    path.write_text(json.dumps({"entries": perturbed}))
+    report = tmp_path / "report.json"
+    result = run(["check", "--reference", str(path), "--report", str(report)])
+    assert result.exit_code == 1
+    misses = [line for line in result.output.splitlines() if line.startswith("MISS")]
+    assert len(misses) == 2
+    for entry, line in zip((perturbed[0], perturbed[2]), misses):
+        assert entry["id"] in line and repr(entry["value"]) in line and "tolerance atol" in line
+    assert "2 of 3 reference numbers missed" in result.output
+    assert not report.exists()
+
+
+def test_check_missing_or_broken_reference_is_one_line(tmp_path):
+    result = run(["check", "--reference", str(tmp_path / "none.json")])
+    assert result.exit_code == 2 and result.output.count("\n") == 1 and "file not found" in result.output
+    broken = tmp_path / "broken.json"
+    broken.write_text("{not json")
+    result = run(["check", "--reference", str(broken)])
+    assert result.exit_code == 2 and "is not a reference file" in result.output
+
+
+def test_is_miss_tolerance():
+    assert not ref.is_miss(1.0, 1.0 + 1e-9, 1e-8, 0.0)
+    assert ref.is_miss(1.0, 1.0 + 1e-7, 1e-8, 0.0)
+    assert ref.is_miss(float("nan"), 1.0, 1e-8, 0.0) and not ref.is_miss(float("nan"), float("nan"), 1e-8, 0.0)
+
+
+def test_reference_update_refuses_without_data(tmp_path):
+    result = run(["reference", "update", "--data-dir", str(tmp_path), "--output", str(tmp_path / "r.json")])
+    assert result.exit_code == 2 and "build the data first" in result.output
+    assert not (tmp_path / "r.json").exists()
+
+
+def test_committed_claims_table_is_consistent():
+    table = json.loads((ROOT / "results" / "claims.json").read_text())
+    rows = table["claims"]
+    assert table["summary"] == claims_module.summary(rows)
+    assert {r["verdict"] for r in rows} <= {"agrees", "disagrees", "erratum"}
+    assert sum(r["verdict"] == "erratum" for r in rows) == len(ERRATA)
+    for r in rows:
+        assert r["statement"] and r["ours"] and r["tolerance"], r["id"]
+    md = (ROOT / "results" / "claims.md").read_text()
+    assert f"**{table['summary']['agrees']} agree, {table['summary']['disagrees']} disagree**" in md
+    for r in rows:
+        assert r["id"] in md
+
+
+def test_claim_row_verdicts_follow_their_numbers():
+    ok = claims_module._row("x", "s", "st", "p", "o", "t", True)
+    bad = claims_module._row("x", "s", "st", "p", "o", "t", False)
+    assert ok["verdict"] == "agrees" and bad["verdict"] == "disagrees"
+    assert "**DISAGREES**" in claims_module.to_markdown([bad], ["d.npz"])
+
+
+def test_ray_rise_detects_a_bump():
+    """The monotonicity probe of the map claims sees an off-centre peak and passes a monotone map."""
+    axis = (np.arange(40) + 0.5) / 20 - 1
+    kx, ky = np.meshgrid(axis, axis, indexing="ij")
+    k = np.hypot(kx, ky)
+
+    class Map(dict):
+        pass
+
+    for field, expect_rise in ((1 - k, False), (np.exp(-((k - 0.4) / 0.1) ** 2), True)):
+        scan = Map(kx=axis, ky=axis, slow_ratio=field[None], slow_stable=np.ones((1, 40, 40), bool))
+        rise, _ = claims_module._ray_rise(scan, "slow", 0)
+        assert (rise > claims_module.MONOTONE_TOL) == expect_rise

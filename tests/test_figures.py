@@ -1,0 +1,82 @@
+"""Figures: each draws from data files only, writes PDF and PNG atomically, and refuses wrong input."""
+import pytest
+from click.testing import CliRunner
+
+from spmrepro.cli import cli
+from spmrepro.figures import FIGURES, figure_module
+from spmrepro.linear.scans import run_job, save_scan
+
+SPECS = {
+    "angle": {"kind": "angle", "kernels": ["gaussian", "truncated-gaussian", "cubic", "quintic"],
+              "panels": [{"beta": 0.1, "h_over_dx": 1.0}, {"beta": 0.01, "h_over_dx": 1.0}],
+              "xi": 1.0, "k": 1e-3, "n_theta": 7},
+    "map": {"kind": "map", "kernel": "gaussian", "h_over_dx": 1.2, "beta": 0.1, "xi": [1.0, 0.5], "n_grid": 12},
+    "line": {"kind": "line", "kernel": "gaussian", "h_over_dx": 1.2, "beta": 0.1, "xi": [1.0, 0.5],
+             "theta": [0.0, 0.05], "k_min": 0.02, "n_k": 30},
+    "beta": {"kind": "beta", "kernel": "gaussian", "h_over_dx": 1.2, "xi": 1.0, "theta": 0.0, "beta_min": 0.01,
+             "beta_max": 1.0, "n_beta": 4, "k_min": 0.02, "n_k": 30},
+}
+KIND_OF = {1: "angle", 2: "angle", 3: "angle", 4: "map", 5: "map", 6: "line", 7: "beta", 12: "map"}
+
+
+@pytest.fixture(scope="module")
+def data(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("data")
+    paths = {}
+    for kind, spec in SPECS.items():
+        paths[kind] = folder / f"{kind}.npz"
+        save_scan(paths[kind], kind, spec, run_job(kind, spec))
+    return paths
+
+
+def test_every_paper_figure_has_a_module():
+    assert FIGURES == (1, 2, 3, 4, 5, 6, 7, 12)
+    for number in FIGURES:
+        assert callable(figure_module(number).plot)
+
+
+@pytest.mark.parametrize("number", FIGURES)
+def test_figure_writes_pdf_and_png(number, data, tmp_path):
+    pdf, png = tmp_path / f"fig{number:02d}.pdf", tmp_path / f"fig{number:02d}.png"
+    result = CliRunner().invoke(cli, ["plot", str(number), str(data[KIND_OF[number]]), "-o", str(pdf), "-o", str(png)])
+    assert result.exit_code == 0, result.output
+    assert pdf.read_bytes()[:5] == b"%PDF-" and png.read_bytes()[:4] == b"\x89PNG"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([pdf.name, png.name])
+
+
+def test_figure_marks_unstable_points(data):
+    """Fig 2 at h = dx, beta = 0.01: the cubic kernel is unstable, and the legend says so."""
+    from spmrepro.linear.scans import load_scan
+
+    fig = figure_module(2).plot([load_scan(data["angle"])])
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+    assert any("unstable" in label for label in labels)
+
+
+def test_wrong_data_kind_is_one_line_error(data, tmp_path):
+    out = tmp_path / "fig05.png"
+    result = CliRunner().invoke(cli, ["plot", "5", str(data["angle"]), "-o", str(out)])
+    assert result.exit_code == 2
+    assert "fig05 needs data files of kind map; got angle" in result.output and result.output.count("\n") == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_unknown_figure_and_format(data, tmp_path):
+    result = CliRunner().invoke(cli, ["plot", "9", str(data["map"]), "-o", str(tmp_path / "x.png")])
+    assert result.exit_code == 2 and "no figure '9'" in result.output
+    result = CliRunner().invoke(cli, ["plot", "4", str(data["map"]), "-o", str(tmp_path / "x.jpg")])
+    assert result.exit_code == 2 and "unsupported figure format '.jpg'" in result.output
+    assert not list(tmp_path.iterdir())
+
+
+def test_figures_never_call_the_solver(data, tmp_path, monkeypatch):
+    import spmrepro.linear as linear
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("a figure called the solver")
+
+    monkeypatch.setattr(linear, "dispersion", forbidden)
+    for number in FIGURES:
+        result = CliRunner().invoke(cli, ["plot", str(number), str(data[KIND_OF[number]]),
+                                          "-o", str(tmp_path / f"f{number}.png")])
+        assert result.exit_code == 0, result.output

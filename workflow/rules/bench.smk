@@ -1,0 +1,14 @@
+# Costs: every rule writes a benchmark file; this rule merges them into one table.
+
+
+rule merge_benchmarks:
+    input:
+        BENCHMARK_FILES,
+    output:
+        "results/benchmarks.tsv",
+    log:
+        "results/logs/merge_benchmarks.log",
+    conda:
+        ENV
+    script:
+        "../scripts/merge_benchmarks.py"

@@ -1,0 +1,34 @@
+# Checks: the paper-claims table from the data files, and the stored reference numbers recomputed.
+# The reference file itself is written only by hand (`spmrepro reference update`), never by a rule,
+# so a rebuild can never silently overwrite the numbers it is checked against.
+
+
+rule claims:
+    input:
+        [data_file(job) for job in LINEAR_JOBS],
+    output:
+        md="results/claims.md",
+        json="results/claims.json",
+    log:
+        "results/logs/claims/claims.log",
+    benchmark:
+        "results/benchmarks/claims/claims.tsv"
+    conda:
+        ENV
+    shell:
+        "spmrepro claims {input} --markdown {output.md} --json {output.json} 2> {log}"
+
+
+rule reference_check:
+    input:
+        "results/reference/linear.json",
+    output:
+        "results/reference/check.json",
+    log:
+        "results/logs/reference_check/check.log",
+    benchmark:
+        "results/benchmarks/reference_check/check.tsv"
+    conda:
+        ENV
+    shell:
+        "spmrepro check --reference {input} --report {output} 2> {log}"

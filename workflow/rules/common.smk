@@ -1,0 +1,56 @@
+# Config validation and the helpers the rules share (no science: names, paths and wiring only).
+import json
+import os
+import sys
+from pathlib import Path
+
+from snakemake.utils import validate
+
+
+validate(config, "../schemas/config.schema.yaml")
+
+# Rules call `spmrepro`: put the console script next to the Python running snakemake first on PATH,
+# so `.venv/bin/snakemake` works without activating the venv.
+envvars:
+    "PATH",
+
+
+os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"
+
+ENV = "../envs/spmrepro.yaml"
+
+LINEAR_JOBS = list(config["linear"])
+
+# Which data files each figure draws (the figure modules check the kinds).
+FIGURE_DATA = {
+    "fig01": ["angle_xi1"],
+    "fig02": ["angle_xi1"],
+    "fig03": ["angle_xi_half"],
+    "fig04": ["map_standard"],
+    "fig05": ["map_standard"],
+    "fig06": ["lines"],
+    "fig07": ["beta_scan"],
+    "fig12": ["map_morris"],
+}
+
+FIGURE_FILES = [f"results/figures/{fig}.{ext}" for fig in FIGURE_DATA for ext in ("pdf", "png")]
+
+# Every rule's benchmark file lands here; rule merge_benchmarks (bench.smk) collects them.
+BENCHMARK_FILES = (
+    [f"results/benchmarks/linear_scan/{job}.tsv" for job in LINEAR_JOBS]
+    + [f"results/benchmarks/figure/{fig}.tsv" for fig in FIGURE_DATA]
+    + ["results/benchmarks/claims/claims.tsv", "results/benchmarks/reference_check/check.tsv"]
+)
+
+
+def data_file(job):
+    return f"results/data/{job}.npz"
+
+
+def figure_inputs(wildcards):
+    return [data_file(job) for job in FIGURE_DATA[wildcards.fig]]
+
+
+def job_spec(wildcards):
+    """The job's config section as JSON: passed to the CLI, and a params rerun trigger for snakemake."""
+    return json.dumps(config["linear"][wildcards.job], sort_keys=True)

@@ -1,0 +1,18 @@
+# Linear jobs: one config section under `linear:` -> results/data/<job>.npz (carries its parameters).
+
+
+rule linear_scan:
+    output:
+        "results/data/{job}.npz",
+    params:
+        spec=job_spec,
+    log:
+        "results/logs/linear_scan/{job}.log",
+    benchmark:
+        "results/benchmarks/linear_scan/{job}.tsv"
+    wildcard_constraints:
+        job="|".join(LINEAR_JOBS),
+    conda:
+        ENV
+    shell:
+        "spmrepro linear scan {wildcards.job} --spec {params.spec:q} --output {output} 2> {log}"

@@ -1,0 +1,155 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Configuration of the spmrepro pipeline (config/config.yaml; config/quick.yaml overrides sizes for CI).
+  Each entry under `linear` is one linear job: a YAML section that `spmrepro linear scan` turns into
+  results/data/<name>.npz. The figure each job feeds is named in its description.
+type: object
+additionalProperties: false
+required: [linear]
+properties:
+  linear:
+    type: object
+    additionalProperties: false
+    required: [angle_xi1, angle_xi_half, map_standard, map_morris, lines, beta_scan, stability]
+    properties:
+      angle_xi1:
+        description: Figs 1 and 2, long-wavelength phase velocity versus angle at xi = 1 (paper sec 4.1).
+        $ref: "#/$defs/angle"
+      angle_xi_half:
+        description: Fig 3 (and the xi-independence claim of Fig 1), the same at xi = 1/2.
+        $ref: "#/$defs/angle"
+      map_standard:
+        description: Figs 4 and 5, (kx, ky) maps of c_num/c_exact, standard/GSPM formulation (sec 4.2).
+        $ref: "#/$defs/map"
+      map_morris:
+        description: Fig 12, the slow-mode map of the Morris formulation (sec 6.2, eq 36).
+        $ref: "#/$defs/map"
+      lines:
+        description: Fig 6, phase velocity versus |k| along fixed angles (sec 4.2).
+        $ref: "#/$defs/line"
+      beta_scan:
+        description: Fig 7, maximum phase velocity of the compressible mode versus beta at theta = 0.
+        $ref: "#/$defs/beta"
+      stability:
+        description: The stability threshold xi_min of eq 26, per kernel, h and beta (sec 3.1.1).
+        $ref: "#/$defs/stability"
+
+$defs:
+  kernel:
+    type: string
+    enum: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]
+  positive:
+    type: number
+    exclusiveMinimum: 0
+  xi:
+    type: number
+    minimum: 0
+    maximum: 1
+  formulation:
+    type: string
+    enum: [standard, morris]
+    default: standard
+  norm:
+    description: m0/rho0 = 1/sum_b W (the lattice's own summation density, "sph") or dx^2 ("dx2").
+    type: string
+    enum: [sph, dx2]
+    default: sph
+  count:
+    type: integer
+    minimum: 2
+
+  angle:
+    description: Phase velocity of both modes versus theta in [0, pi/2] at fixed |k|, per kernel and (beta, h) panel.
+    type: object
+    additionalProperties: false
+    required: [kind, kernels, panels, xi, k, n_theta]
+    properties:
+      kind: {const: angle}
+      kernels: {type: array, minItems: 1, items: {$ref: "#/$defs/kernel"}}
+      panels:
+        description: The (beta, h/dx) pair of each panel, in the paper's panel order.
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [beta, h_over_dx]
+          properties:
+            beta: {$ref: "#/$defs/positive"}
+            h_over_dx: {$ref: "#/$defs/positive"}
+      xi: {$ref: "#/$defs/xi"}
+      k:
+        description: "|k| in units of pi/dx (the paper uses 1e-3)."
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      n_theta: {$ref: "#/$defs/count"}
+      formulation: {$ref: "#/$defs/formulation"}
+      norm: {$ref: "#/$defs/norm"}
+
+  map:
+    description: Both modes on a cell-centred n_grid x n_grid grid of (kx, ky) in [-1, 1]^2 (units pi/dx), one map per xi.
+    type: object
+    additionalProperties: false
+    required: [kind, kernel, h_over_dx, beta, xi, n_grid]
+    properties:
+      kind: {const: map}
+      kernel: {$ref: "#/$defs/kernel"}
+      h_over_dx: {$ref: "#/$defs/positive"}
+      beta: {$ref: "#/$defs/positive"}
+      xi: {type: array, minItems: 1, items: {$ref: "#/$defs/xi"}}
+      n_grid: {type: integer, minimum: 2, multipleOf: 2}
+      formulation: {$ref: "#/$defs/formulation"}
+      norm: {$ref: "#/$defs/norm"}
+
+  line:
+    description: Both modes versus |k| in [k_min, 1] (units pi/dx) along each angle theta, one set per xi.
+    type: object
+    additionalProperties: false
+    required: [kind, kernel, h_over_dx, beta, xi, theta, k_min, n_k]
+    properties:
+      kind: {const: line}
+      kernel: {$ref: "#/$defs/kernel"}
+      h_over_dx: {$ref: "#/$defs/positive"}
+      beta: {$ref: "#/$defs/positive"}
+      xi: {type: array, minItems: 1, items: {$ref: "#/$defs/xi"}}
+      theta: {type: array, minItems: 1, items: {type: number, minimum: 0, maximum: 1.5707963267948966}}
+      k_min: {type: number, exclusiveMinimum: 0, maximum: 1}
+      n_k: {$ref: "#/$defs/count"}
+      formulation: {$ref: "#/$defs/formulation"}
+      norm: {$ref: "#/$defs/norm"}
+
+  beta:
+    description: At each of n_beta log-spaced beta, both modes along |k| in [k_min, 1] at angle theta; the compressible mode's maximum.
+    type: object
+    additionalProperties: false
+    required: [kind, kernel, h_over_dx, xi, theta, beta_min, beta_max, n_beta, k_min, n_k]
+    properties:
+      kind: {const: beta}
+      kernel: {$ref: "#/$defs/kernel"}
+      h_over_dx: {$ref: "#/$defs/positive"}
+      xi: {$ref: "#/$defs/xi"}
+      theta: {type: number, minimum: 0, maximum: 1.5707963267948966}
+      beta_min: {$ref: "#/$defs/positive"}
+      beta_max: {$ref: "#/$defs/positive"}
+      n_beta: {$ref: "#/$defs/count"}
+      k_min: {type: number, exclusiveMinimum: 0, maximum: 1}
+      n_k: {$ref: "#/$defs/count"}
+      formulation: {$ref: "#/$defs/formulation"}
+      norm: {$ref: "#/$defs/norm"}
+
+  stability:
+    description: >
+      xi_min by bisection on omega^2 of the slow mode at k = (pi/dx, 0) (eq 25), and the fraction of an
+      n_grid x n_grid (kx, ky) quadrant that is unstable at xi_min - dxi and xi_min + dxi.
+    type: object
+    additionalProperties: false
+    required: [kind, kernels, h_over_dx, beta, dxi, n_grid]
+    properties:
+      kind: {const: stability}
+      kernels: {type: array, minItems: 1, items: {$ref: "#/$defs/kernel"}}
+      h_over_dx: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      beta: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      dxi: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+      n_grid: {$ref: "#/$defs/count"}
+      norm: {$ref: "#/$defs/norm"}
