@@ -132,6 +132,18 @@ def slow_mode_claims(a1, a2):
                      "h = dx, beta = 0.01: W_4 leads to a numerical instability",
                      "unstable", f"W_4 slow mode unstable at {_pct(frac)} of the angles, theta = 0 included: "
                      f"{'yes' if at_zero else 'no'}", "unstable at theta = 0", at_zero))
+    unstable = {}
+    for p, panel in enumerate(a1.spec["panels"]):
+        for q, kernel in enumerate(a1.spec["kernels"]):
+            bad = ~a1["slow_stable"][p, q]
+            if bad.any():
+                unstable[(kernel, panel["beta"], panel["h_over_dx"])] = float(a1["theta"][bad].min())
+    listed = ", ".join(f"{SHORT.get(k, k)} (beta={b:g}, h={h:g}dx) theta >= {t:.2f}" for (k, b, h), t in unstable.items())
+    rows.append(_row("slow-instability-where", "4.1.2 / Fig 2",
+                     "At |k| = 1e-3 pi/dx, xi = 1 the text names one slow-mode instability: W_4 at h = dx, beta = 0.01",
+                     "no other instability mentioned", f"unstable: {listed or 'none'}",
+                     "no (kernel, panel) other than W_4 (beta=0.01, h=dx) unstable at any angle",
+                     set(unstable) == {("cubic", 0.01, 1.0)}))
     ok = all(e[(0.1, 1.0)][k] > 0.10 and e[(0.01, 1.0)][k] > e[(0.1, 1.0)][k] for k in SMOOTH if k != "quintic")
     ok = ok and e[(0.01, 1.0)]["quintic"] > e[(0.1, 1.0)]["quintic"]
     rows.append(_row("slow-h1-smooth-large", "4.1.2 / Fig 2a,b",

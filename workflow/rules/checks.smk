@@ -5,7 +5,8 @@
 
 rule claims:
     input:
-        [data_file(job) for job in LINEAR_JOBS],
+        data=[data_file(job) for job in LINEAR_JOBS],
+        code=CLAIMS_CODE + SOLVER_CODE,
     output:
         md="results/claims.md",
         json="results/claims.json",
@@ -16,12 +17,13 @@ rule claims:
     conda:
         ENV
     shell:
-        "spmrepro claims {input} --markdown {output.md} --json {output.json} 2> {log}"
+        "spmrepro claims {input.data} --markdown {output.md} --json {output.json} 2> {log}"
 
 
 rule reference_check:
     input:
-        "results/reference/linear.json",
+        reference="results/reference/linear.json",
+        code=CLAIMS_CODE + SOLVER_CODE,
     output:
         "results/reference/check.json",
     log:
@@ -31,4 +33,4 @@ rule reference_check:
     conda:
         ENV
     shell:
-        "spmrepro check --reference {input} --report {output} 2> {log}"
+        "spmrepro check --reference {input.reference} --report {output} 2> {log}"

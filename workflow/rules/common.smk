@@ -21,6 +21,14 @@ ENV = "../envs/spmrepro.yaml"
 
 LINEAR_JOBS = list(config["linear"])
 
+# The code behind each step is an input too, so a changed solver or figure module reruns what it
+# affects (and nothing else). Paths are absolute: the installed package may live outside the workdir.
+import spmrepro
+
+PACKAGE = Path(spmrepro.__file__).resolve().parent
+SOLVER_CODE = sorted(str(p) for p in [*PACKAGE.glob("linear/*.py"), PACKAGE / "kernels.py", PACKAGE / "config.py"])
+CLAIMS_CODE = sorted(str(p) for p in PACKAGE.glob("checks/*.py"))
+
 # Which data files each figure draws (the figure modules check the kinds).
 FIGURE_DATA = {
     "fig01": ["angle_xi1"],
@@ -47,8 +55,14 @@ def data_file(job):
     return f"results/data/{job}.npz"
 
 
-def figure_inputs(wildcards):
+def figure_data(wildcards):
     return [data_file(job) for job in FIGURE_DATA[wildcards.fig]]
+
+
+def figure_code(wildcards):
+    """The figure's own module and the shared modules it draws with."""
+    shared = ["style.py", "cli.py", "angle_panels.py", "kmap_panels.py"]
+    return [str(PACKAGE / "figures" / name) for name in (f"{wildcards.fig}.py", *shared)]
 
 
 def job_spec(wildcards):

@@ -4,7 +4,8 @@
 
 rule figure:
     input:
-        figure_inputs,
+        data=figure_data,
+        code=figure_code,
     output:
         pdf="results/figures/{fig}.pdf",
         png=report("results/figures/{fig}.png", category="Figures", caption="../report/figure.rst"),
@@ -17,7 +18,7 @@ rule figure:
     conda:
         ENV
     shell:
-        "spmrepro plot {wildcards.fig} {input} --output {output.pdf} --output {output.png} 2> {log}"
+        "spmrepro plot {wildcards.fig} {input.data} --output {output.pdf} --output {output.png} 2> {log}"
 
 
 rule fig01:

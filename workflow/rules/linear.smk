@@ -2,6 +2,8 @@
 
 
 rule linear_scan:
+    input:
+        SOLVER_CODE,
     output:
         "results/data/{job}.npz",
     params:
