@@ -79,6 +79,8 @@ def save(fig, outputs):
         out = Path(out)
         if out.suffix not in (".pdf", ".png", ".svg"):
             raise InputError(f"--output: unsupported figure format {out.suffix!r} in {out} (use .pdf, .png or .svg)")
+        # no creation date in the PDF, so an unchanged figure is byte-identical and git stays quiet
+        metadata = {"CreationDate": None} if out.suffix == ".pdf" else None
         with atomic_path(out) as tmp:
-            fig.savefig(tmp, format=out.suffix[1:])
+            fig.savefig(tmp, format=out.suffix[1:], metadata=metadata)
     plt.close(fig)

@@ -21,7 +21,6 @@ from pathlib import Path
 
 import click
 import numpy as np
-from scipy.optimize import brentq
 
 from ..config import DEFAULT_CONFIG, atomic_path, load_config, validate_job
 from ..errors import InputError
@@ -156,6 +155,8 @@ def stability_scan(spec: dict, progress: bool = False) -> dict:
     the fraction of an n_grid x n_grid grid of (kx, ky) in (0, 1]^2 where the slow mode is unstable
     at xi_min - dxi and xi_min + dxi.
     """
+    from scipy.optimize import brentq  # imported here: scipy.optimize is slow to import
+
     kernels, hs, betas = spec["kernels"], spec["h_over_dx"], spec["beta"]
     axis = np.arange(1, spec["n_grid"] + 1) / spec["n_grid"]
     shape = (len(kernels), len(hs), len(betas))
