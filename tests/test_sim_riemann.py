@@ -3,13 +3,14 @@ import math
 
 import pytest
 
-from spmrepro.sim.riemann import alfven_star, total_pressure_star
+from spmrepro.sim.riemann import alfven_star, star_velocity, total_pressure_star
 
 
 def hydro_star(rho_l, v_l, p_l, rho_r, v_r, p_r, gamma):
-    """The solver with B_perp = 0: C = sqrt(gamma P rho), Gamma = gamma."""
-    return total_pressure_star(p_l, v_l, math.sqrt(gamma * p_l * rho_l), gamma,
-                               p_r, v_r, math.sqrt(gamma * p_r * rho_r), gamma)
+    """The solver with B_perp = 0: C = sqrt(gamma P rho), Gamma = gamma; returns (P*, v*)."""
+    args = (p_l, v_l, math.sqrt(gamma * p_l * rho_l), gamma, p_r, v_r, math.sqrt(gamma * p_r * rho_r), gamma)
+    p = total_pressure_star(*args)
+    return p, star_velocity(p, *args)
 
 
 def test_sod_star_pressure():
@@ -26,7 +27,9 @@ def test_inutsuka_tube_star_pressure():
 
 def test_isothermal_mach4_collision():
     # isothermal (Gamma = 1), c = 1, rho = 1, v = +-3.75: exact two-shock P* = 16, v* = 0 (spec §11.2)
-    p, v = total_pressure_star(1.0, 3.75, 1.0, 1.0, 1.0, -3.75, 1.0, 1.0)
+    args = (1.0, 3.75, 1.0, 1.0, 1.0, -3.75, 1.0, 1.0)
+    p = total_pressure_star(*args)
+    v = star_velocity(p, *args)
     assert p == pytest.approx(16.0, rel=1e-9)
     assert v == pytest.approx(0.0, abs=1e-12)
 
@@ -47,7 +50,9 @@ def test_left_right_symmetry(left, right):
 
 
 def test_uniform_state_is_fixed_point():
-    p, v = total_pressure_star(2.5, 0.1, 1.3, 1.4, 2.5, 0.1, 1.3, 1.4)
+    args = (2.5, 0.1, 1.3, 1.4, 2.5, 0.1, 1.3, 1.4)
+    p = total_pressure_star(*args)
+    v = star_velocity(p, *args)
     assert p == pytest.approx(2.5, rel=1e-14)
     assert v == pytest.approx(0.1, rel=1e-14)
 
@@ -62,3 +67,15 @@ def test_moc_returns_upwind_state_of_simple_alfven_wave(sign_b):
     vs, bs = alfven_star(rho, v_l, b_l, rho, v_r, b_r, sign_b)
     assert bs == pytest.approx(b_l, rel=1e-14)
     assert vs == pytest.approx(v_l, rel=1e-14)
+
+
+@pytest.mark.parametrize("gamma", [1.0, 1.4, 5.0 / 3.0])
+@pytest.mark.parametrize("ratio", [0.6, 1.5])
+def test_near_equal_states_match_the_exact_branches(gamma, ratio):
+    """The Taylor form used for |P*/P - 1| < 1e-3 agrees with the pow/log branches of weak waves."""
+    c = math.sqrt(gamma)
+    # a weak jump solved with the series, against the same problem scaled up (series never used)
+    weak = total_pressure_star(1.0, 0.0, c, gamma, 1.0 + 1e-4 * (ratio - 1), 0.0, c, gamma)
+    assert weak == pytest.approx(1.0 + 0.5e-4 * (ratio - 1), rel=1e-8)  # acoustic: P* = mean to O(jump^2)
+    strong = total_pressure_star(1.0, 0.0, c, gamma, ratio, 0.0, c * math.sqrt(ratio), gamma)
+    assert 1.0 < strong < ratio or ratio < strong < 1.0

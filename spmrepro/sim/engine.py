@@ -18,7 +18,7 @@ from ..errors import InputError
 from ..kernels import Kernel, get_kernel
 from . import density as _density
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
-from .forces import N_GRAD, RIEMANN, gradients, rates
+from .forces import N_GRAD, RIEMANN, gradients, pack, rates
 from .neighbours import make_ghosts, find_neighbours
 from .state import Box, State
 
@@ -145,13 +145,12 @@ class Engine:
         cs2 = ph.eos.sound_speed2(s.rho, P)
         cf = np.sqrt(cs2 + (B * B).sum(axis=1) / s.rho)
         ext = lambda a: self._extend(ghosts, a)  # noqa: E731
-        v_ext = self._extend_vector(ghosts, s.v)
-        h_ext, rho_ext, om_ext, P_ext = ext(s.h), ext(s.rho), ext(s.omega), ext(P)
+        tab = pack(x_ext, self._extend_vector(ghosts, s.v), ext(B), ext(s.m), ext(s.h), ext(s.rho), ext(s.omega),
+                   ext(P), ext(cs2), ext(cf), ext(s.u), ext(s.psi), self.cnorm)
         second = ph.stress == RIEMANN and ph.second_order
         if second:
             grad = np.empty((s.n, N_GRAD))
-            gradients(s.n, x_ext, v_ext, ext(s.m), h_ext, rho_ext, P_ext, nl.start, nl.nbr, ph.kernel.kid,
-                      self.cnorm, grad)
+            gradients(s.n, tab, nl.start, nl.nbr, ph.kernel.kid, grad)
             grad_ext = self._extend_gradients(ghosts, grad)
         else:
             grad_ext = np.empty((0, N_GRAD))
@@ -161,10 +160,8 @@ class Engine:
         div_B = np.empty(s.n)
         div_v = np.empty(s.n)
         vsig = np.empty(s.n)
-        rates(s.n, x_ext, v_ext, ext(s.m), h_ext, rho_ext, om_ext, ext(B), P_ext, ext(cs2), ext(cf),
-              ext(s.u), ext(s.psi), grad_ext, nl.start, nl.nbr, ph.kernel.kid, self.cnorm,
-              ph.stress, ph.xi, ph.eos.gamma, ph.eos.adiabatic, ph.cleaning is not None, second,
-              ph.alpha[0], ph.alpha[1], ph.alpha[2], dv, db, du, div_B, div_v, vsig)
+        rates(s.n, tab, grad_ext, nl.start, nl.nbr, ph.kernel.kid, ph.stress, ph.xi, ph.eos.gamma, ph.eos.adiabatic,
+              ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2], dv, db, du, div_B, div_v, vsig)
         if ph.gravity is not None:
             dv += ph.gravity.acceleration(s.x, s.t)
         c_h = float(cf.max())

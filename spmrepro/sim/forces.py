@@ -25,7 +25,7 @@ import numpy as np
 from numba import prange
 
 from ..kernels import shape_d1
-from .riemann import alfven_star, total_pressure_star
+from .riemann import alfven_field_star, total_pressure_star
 
 JIT = dict(cache=True, error_model="numpy")
 
@@ -36,33 +36,63 @@ C_SHOCK = 3.0  # [I02] first-order switch (spec §6.3)
 # gradient layout: d rho/dx, d rho/dy, dP/dx, dP/dy, dvx/dx, dvx/dy, dvy/dx, dvy/dy
 N_GRAD = 8
 
+# Columns of the per-particle table the pair loops read: one row per (real or ghost) particle, so a
+# neighbour costs three cache lines instead of one per array; inverses are precomputed so the pair
+# loop multiplies instead of dividing.
+(X, Y, VX, VY, BX, BY, MASS, INV_H, KFAC, RHO, SQRT_RHO, INV_OMEGA, A_FAC, PRESS, CS2, CF, U, PSI,
+ VOL) = range(19)
+N_COL = 19
+
+
+def pack(x, v, B, m, h, rho, omega, P, cs2, cf, u, psi, cnorm):
+    """The pair-loop table (N, N_COL): KFAC = C_2 / h^3 (so F = KFAC f'(r/h)), A_FAC = 1/(Omega rho^2)."""
+    tab = np.empty((m.size, N_COL))
+    tab[:, X:Y + 1] = x
+    tab[:, VX:VY + 1] = v
+    tab[:, BX:BY + 1] = B
+    tab[:, MASS] = m
+    tab[:, INV_H] = 1.0 / h
+    tab[:, KFAC] = cnorm / h ** 3
+    tab[:, RHO] = rho
+    tab[:, SQRT_RHO] = np.sqrt(rho)
+    tab[:, INV_OMEGA] = 1.0 / omega
+    tab[:, A_FAC] = 1.0 / (omega * rho * rho)
+    tab[:, PRESS] = P
+    tab[:, CS2] = cs2
+    tab[:, CF] = cf
+    tab[:, U] = u
+    tab[:, PSI] = psi
+    tab[:, VOL] = m / rho
+    return tab
+
 
 @numba.njit(parallel=True, **JIT)
-def gradients(n_real, x, v, m, h, rho, P, start, nbr, kid, cnorm, grad):
+def gradients(n_real, tab, start, nbr, kid, grad):
     """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3)."""
     for a in prange(n_real):
-        ha = h[a]
         acc = np.zeros(N_GRAD)
+        inv_ha = tab[a, INV_H]
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
+            dx = tab[a, X] - tab[b, X]
+            dy = tab[a, Y] - tab[b, Y]
             r = math.sqrt(dx * dx + dy * dy)
-            fa = cnorm / (ha * ha * ha) * shape_d1(kid, r / ha)
+            fa = tab[a, KFAC] * shape_d1(kid, r * inv_ha)
             if fa == 0.0 or r == 0.0:
                 continue
-            wx = m[b] / rho[b] * fa * dx / r
-            wy = m[b] / rho[b] * fa * dy / r
-            dq = rho[b] - rho[a]
+            w = tab[b, VOL] * fa / r
+            wx = w * dx
+            wy = w * dy
+            dq = tab[b, RHO] - tab[a, RHO]
             acc[0] += dq * wx
             acc[1] += dq * wy
-            dq = P[b] - P[a]
+            dq = tab[b, PRESS] - tab[a, PRESS]
             acc[2] += dq * wx
             acc[3] += dq * wy
-            dq = v[b, 0] - v[a, 0]
+            dq = tab[b, VX] - tab[a, VX]
             acc[4] += dq * wx
             acc[5] += dq * wy
-            dq = v[b, 1] - v[a, 1]
+            dq = tab[b, VY] - tab[a, VY]
             acc[6] += dq * wx
             acc[7] += dq * wy
         for i in range(N_GRAD):
@@ -96,9 +126,8 @@ def _fast_speed_along(cs2, bx, by, ex, ey, rho):
 
 
 @numba.njit(parallel=True, **JIT)
-def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nbr, kid, cnorm,
-          stress, xi, gamma, adiabatic, cleaning, second_order, alpha_v, alpha_b, alpha_u,
-          dv, db, du, divB, divv, vsig):
+def rates(n_real, tab, grad, start, nbr, kid, stress, xi, gamma, adiabatic, cleaning, second_order,
+          alpha_v, alpha_b, alpha_u, dv, db, du, divB, divv, vsig):
     """Accumulate dv/dt, d(B/rho)/dt, du/dt, div B, div v and the timestep signal speed for a < n_real.
 
     gamma: adiabatic index used in the reconstructed sound speed (1 for isothermal, P = c^2 rho).
@@ -106,14 +135,17 @@ def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nb
     Cleaning adds -grad(psi)/rho to d(B/rho)/dt in the conjugate form of spec §7.
     """
     for a in prange(n_real):
-        ha = h[a]
-        rhoa = rho[a]
-        oma = omega[a]
-        bax = B[a, 0]
-        bay = B[a, 1]
+        inv_ha = tab[a, INV_H]
+        kfa = tab[a, KFAC]
+        rhoa = tab[a, RHO]
+        ioma = tab[a, INV_OMEGA]
+        afa = tab[a, A_FAC]
+        pa = tab[a, PRESS]
+        bax = tab[a, BX]
+        bay = tab[a, BY]
         ba2 = bax * bax + bay * bay
-        vax = v[a, 0]
-        vay = v[a, 1]
+        vax = tab[a, VX]
+        vay = tab[a, VY]
         fx = 0.0
         fy = 0.0
         xi_sum = 0.0
@@ -127,31 +159,35 @@ def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nb
         vmax = 0.0
         for k in range(start[a], start[a + 1]):
             b = nbr[k]
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
+            dx = tab[a, X] - tab[b, X]
+            dy = tab[a, Y] - tab[b, Y]
             r = math.sqrt(dx * dx + dy * dy)
-            hb = h[b]
-            fa = cnorm / (ha * ha * ha) * shape_d1(kid, r / ha)
-            fb = cnorm / (hb * hb * hb) * shape_d1(kid, r / hb)
+            fa = kfa * shape_d1(kid, r * inv_ha)
+            fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
             if (fa == 0.0 and fb == 0.0) or r == 0.0:
                 continue
-            ex = dx / r
-            ey = dy / r
-            rhob = rho[b]
-            omb = omega[b]
-            mb = m[b]
-            aa = fa / (oma * rhoa * rhoa)
-            ab = fb / (omb * rhob * rhob)
+            inv_r = 1.0 / r
+            ex = dx * inv_r
+            ey = dy * inv_r
+            rhob = tab[b, RHO]
+            iomb = tab[b, INV_OMEGA]
+            afb = tab[b, A_FAC]
+            pb = tab[b, PRESS]
+            mb = tab[b, MASS]
+            aa = fa * afa
+            ab = fb * afb
             g = aa + ab
-            bbx = B[b, 0]
-            bby = B[b, 1]
+            bbx = tab[b, BX]
+            bby = tab[b, BY]
+            vbx = tab[b, VX]
+            vby = tab[b, VY]
             bae = bax * ex + bay * ey
             bbe = bbx * ex + bby * ey
-            vabx = vax - v[b, 0]
-            vaby = vay - v[b, 1]
+            vabx = vax - vbx
+            vaby = vay - vby
             vdote = vabx * ex + vaby * ey
-            pta = P[a] + 0.5 * ba2
-            ptb = P[b] + 0.5 * (bbx * bbx + bby * bby)
+            pta = pa + 0.5 * ba2
+            ptb = pb + 0.5 * (bbx * bbx + bby * bby)
             tax = -pta * ex + bax * bae
             tay = -pta * ey + bay * bae
             tbx = -ptb * ex + bbx * bbe
@@ -164,10 +200,10 @@ def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nb
             elif stress == ARTIFICIAL:
                 pfx = stdx
                 pfy = stdy
-                fbar = 0.5 * (fa / oma + fb / omb)
+                fbar = 0.5 * (fa * ioma + fb * iomb)
                 rhobar = 0.5 * (rhoa + rhob)
-                vfa = _fast_speed_along(cs2[a], bax, bay, ex, ey, rhoa)
-                vfb = _fast_speed_along(cs2[b], bbx, bby, ex, ey, rhob)
+                vfa = _fast_speed_along(tab[a, CS2], bax, bay, ex, ey, rhoa)
+                vfb = _fast_speed_along(tab[b, CS2], bbx, bby, ex, ey, rhob)
                 if vdote < 0.0:
                     visc = alpha_v * (0.5 * (vfa + vfb) - vdote) / rhobar * vdote * fbar
                     pfx += visc * ex
@@ -179,8 +215,8 @@ def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nb
                 dissy += mb * kres * dby
                 if adiabatic:
                     heat -= 0.5 * mb * kres * (dbx * dbx + dby * dby)
-                    vsig_u = math.sqrt(abs(P[a] - P[b]) / rhobar)
-                    heat += mb * alpha_u * vsig_u / rhobar * (u[a] - u[b]) * fbar
+                    vsig_u = math.sqrt(abs(pa - pb) / rhobar)
+                    heat += mb * alpha_u * vsig_u / rhobar * (tab[a, U] - tab[b, U]) * fbar
             else:
                 epx = -ey
                 epy = ex
@@ -189,21 +225,21 @@ def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nb
                 bperp_a = bax * epx + bay * epy
                 bperp_b = bbx * epx + bby * epy
                 vpar_a = vax * ex + vay * ey
-                vpar_b = v[b, 0] * ex + v[b, 1] * ey
+                vpar_b = vbx * ex + vby * ey
                 rho_r = rhoa
                 rho_l = rhob
-                p_r = P[a]
-                p_l = P[b]
+                p_r = pa
+                p_l = pb
                 v_r = vpar_a
                 v_l = vpar_b
                 if second_order:
-                    cpa = math.sqrt(cs2[a] + bperp_a * bperp_a / rhoa)
-                    cpb = math.sqrt(cs2[b] + bperp_b * bperp_b / rhob)
+                    cpa = math.sqrt(tab[a, CS2] + bperp_a * bperp_a / rhoa)
+                    cpb = math.sqrt(tab[b, CS2] + bperp_b * bperp_b / rhob)
                     if C_SHOCK * (-vdote) <= min(cpa, cpb):
                         rho_r = rhoa - _half_jump(rhoa, rhob, r * (grad[a, 0] * ex + grad[a, 1] * ey))
                         rho_l = rhob + _half_jump(rhoa, rhob, r * (grad[b, 0] * ex + grad[b, 1] * ey))
-                        p_r = P[a] - _half_jump(P[a], P[b], r * (grad[a, 2] * ex + grad[a, 3] * ey))
-                        p_l = P[b] + _half_jump(P[a], P[b], r * (grad[b, 2] * ex + grad[b, 3] * ey))
+                        p_r = pa - _half_jump(pa, pb, r * (grad[a, 2] * ex + grad[a, 3] * ey))
+                        p_l = pb + _half_jump(pa, pb, r * (grad[b, 2] * ex + grad[b, 3] * ey))
                         sva = (ex * (grad[a, 4] * ex + grad[a, 5] * ey) + ey * (grad[a, 6] * ex + grad[a, 7] * ey))
                         svb = (ex * (grad[b, 4] * ex + grad[b, 5] * ey) + ey * (grad[b, 6] * ex + grad[b, 7] * ey))
                         if sva * svb > 0.0:
@@ -213,25 +249,27 @@ def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nb
                             rho_r = rhoa
                             rho_l = rhob
                         if p_r <= 0.0 or p_l <= 0.0:
-                            p_r = P[a]
-                            p_l = P[b]
+                            p_r = pa
+                            p_l = pb
                 ptr = p_r + 0.5 * bperp_a * bperp_a
                 ptl = p_l + 0.5 * bperp_b * bperp_b
-                c2r = gamma * p_r / rho_r + bperp_a * bperp_a / rho_r
-                c2l = gamma * p_l / rho_l + bperp_b * bperp_b / rho_l
-                cr = math.sqrt(rho_r * c2r)
-                cl = math.sqrt(rho_l * c2l)
-                p_star, _ = total_pressure_star(ptl, v_l, cl, rho_l * c2l / ptl, ptr, v_r, cr, rho_r * c2r / ptr)
+                imp2r = gamma * p_r + bperp_a * bperp_a  # C^2 = rho^2 c_perp^2 = rho (gamma P + B_perp^2)
+                imp2l = gamma * p_l + bperp_b * bperp_b
+                cr = math.sqrt(rho_r * imp2r)
+                cl = math.sqrt(rho_l * imp2l)
+                p_star = total_pressure_star(ptl, v_l, cl, imp2l / ptl, ptr, v_r, cr, imp2r / ptr)
                 vperp_a = vax * epx + vay * epy
-                vperp_b = v[b, 0] * epx + v[b, 1] * epy
-                _, bperp_star = alfven_star(rhob, vperp_b, bperp_b, rhoa, vperp_a, bperp_a, sign_b)
+                vperp_b = vbx * epx + vby * epy
+                bperp_star = alfven_field_star(tab[b, SQRT_RHO], vperp_b, bperp_b, tab[a, SQRT_RHO], vperp_a,
+                                               bperp_a, sign_b)
                 pn = -(p_star - 0.5 * bpar * bpar)
                 pt = bpar * bperp_star
                 pfx = g * (pn * ex + pt * epx)
                 pfy = g * (pn * ey + pt * epy)
-                fbar = 0.5 * (fa / oma + fb / omb)
+                fbar = 0.5 * (fa * ioma + fb * iomb)
                 rhobar = 0.5 * (rhoa + rhob)
-                kres = abs(bpar) / math.sqrt(rhobar) / (rhobar * rhobar) * fbar
+                inv_sqrt = 1.0 / math.sqrt(rhobar)
+                kres = abs(bpar) * inv_sqrt * (inv_sqrt * inv_sqrt) * (inv_sqrt * inv_sqrt) * fbar
                 dbx = bax - bbx
                 dby = bay - bby
                 dbe = dbx * ex + dby * ey
@@ -245,25 +283,24 @@ def rates(n_real, x, v, m, h, rho, omega, B, P, cs2, cf, u, psi, grad, start, nb
             fy += mb * pfy
             if adiabatic:
                 heat -= 0.5 * mb * (vabx * (pfx - stdx) + vaby * (pfy - stdy))
-            xi_sum += mb * (bae * aa + bbe * fa / (omb * rhob * rhob))
+            xi_sum += mb * (bae * aa + bbe * fa * afb)
             indx += mb * vabx * bae * fa
             indy += mb * vaby * bae * fa
             div_b += mb * ((bax - bbx) * ex + (bay - bby) * ey) * fa
             div_v += mb * vdote * fa
             if cleaning:
-                cl_ = mb * (psi[a] * aa + psi[b] * ab)
+                cl_ = mb * (tab[a, PSI] * aa + tab[b, PSI] * ab)
                 dissx -= cl_ * ex
                 dissy -= cl_ * ey
-            s = 0.5 * (cf[a] + cf[b]) + abs(vdote)
+            s = 0.5 * (tab[a, CF] + tab[b, CF]) + abs(vdote)
             if s > vmax:
                 vmax = s
         dv[a, 0] = fx - xi * bax * xi_sum
         dv[a, 1] = fy - xi * bay * xi_sum
-        inv = 1.0 / (oma * rhoa * rhoa)
-        db[a, 0] = -inv * indx + dissx
-        db[a, 1] = -inv * indy + dissy
-        divB[a] = -div_b / (oma * rhoa)
-        divv[a] = -div_v / (oma * rhoa)
+        db[a, 0] = -afa * indx + dissx
+        db[a, 1] = -afa * indy + dissy
+        divB[a] = -div_b * ioma / rhoa
+        divv[a] = -div_v * ioma / rhoa
         if adiabatic:
-            du[a] = P[a] * inv * div_v + heat
+            du[a] = pa * afa * div_v + heat
         vsig[a] = vmax

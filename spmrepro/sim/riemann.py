@@ -17,46 +17,66 @@ import numba
 RIEMANN_ITERATIONS = 5
 RELATIVE_TOLERANCE = 1e-6
 PRESSURE_FLOOR = 1e-12
+NEAR_ONE = 1e-3
+ACOUSTIC_LIMIT = 1e-3
 
 
 @numba.njit(inline="always")
 def _wave(x, c, gam):
-    """Lagrangian wave speed W_K and its slope Z_K at x = P*/P_K (spec §6.4)."""
-    if abs(x - 1.0) < 1e-10:
-        return c, c
+    """Lagrangian wave speed W_K and its slope Z_K at x = P*/P_K (spec §6.4).
+
+    Within |x - 1| < NEAR_ONE both are their second-order Taylor series (error ~|x-1|^3 < 1e-9,
+    far below the iteration tolerance), which keeps pow/log out of the smooth-flow pairs.
+    """
+    d = x - 1.0
+    a = (gam + 1.0) / (2.0 * gam)
+    if abs(d) < NEAR_ONE:
+        if d >= 0.0:
+            w = c * (1.0 + 0.5 * a * d - 0.125 * a * a * d * d)
+            r = w / c
+            return w, c * 2.0 * r * r * r / (r * r + 1.0)
+        w = c * (1.0 + 0.5 * a * d + (0.25 * a * a - a * (1.0 + a) / 6.0) * d * d)
+        return w, c * (1.0 + a * d + 0.5 * a * (a - 1.0) * d * d)
     if x >= 1.0:
-        w = c * math.sqrt(1.0 + (gam + 1.0) / (2.0 * gam) * (x - 1.0))
+        w = c * math.sqrt(1.0 + a * d)
         return w, 2.0 * w * w * w / (w * w + c * c)
     if gam - 1.0 < 1e-6:
         return c * (1.0 - x) / (-math.log(x)), c * x
-    e = (gam - 1.0) / (2.0 * gam)
-    return c * e * (1.0 - x) / (1.0 - x ** e), c * x ** (1.0 - e)
+    e = 1.0 - a
+    return c * e * (1.0 - x) / (1.0 - x ** e), c * x ** a
 
 
 @numba.njit(cache=True, inline="always")
 def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
-    """(P*, v*) of the compressive Riemann problem.
+    """P* of the compressive Riemann problem (the pair force needs only P*; spec §6.4).
 
     pl, pr: total pressures; vl, vr: velocities along the axis; cl, cr: Lagrangian impedances
     C = rho c_perp; gl, gr: effective indices Gamma (1 for isothermal gas with B_perp = 0).
+    Iterates until |dP*| < 1e-6 P* or RIEMANN_ITERATIONS updates ([I02]: 5 are enough).
     """
     floor = PRESSURE_FLOOR * min(pl, pr)
     p = max(floor, (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr))
-    wl, zl = _wave(p / pl, cl, gl)
-    wr, zr = _wave(p / pr, cr, gr)
-    vls = vl - (p - pl) / wl
-    vrs = vr + (p - pr) / wr
+    if abs(p - pl) < ACOUSTIC_LIMIT * pl and abs(p - pr) < ACOUSTIC_LIMIT * pr:
+        return p  # the acoustic start is exact to O(jump^2) < 1e-6: no iteration needed
     for _ in range(RIEMANN_ITERATIONS):
-        p_new = max(floor, p - zl * zr * (vrs - vls) / (zl + zr))
-        converged = abs(p_new - p) < RELATIVE_TOLERANCE * p
-        p = p_new
         wl, zl = _wave(p / pl, cl, gl)
         wr, zr = _wave(p / pr, cr, gr)
         vls = vl - (p - pl) / wl
         vrs = vr + (p - pr) / wr
+        p_new = max(floor, p - zl * zr * (vrs - vls) / (zl + zr))
+        converged = abs(p_new - p) < RELATIVE_TOLERANCE * p
+        p = p_new
         if converged:
             break
-    return p, (zl * vls + zr * vrs) / (zl + zr)
+    return p
+
+
+@numba.njit(cache=True, inline="always")
+def star_velocity(p, pl, vl, cl, gl, pr, vr, cr, gr):
+    """v*_par at a given P* (spec §6.4 'Result'), for tests and diagnostics."""
+    wl, zl = _wave(p / pl, cl, gl)
+    wr, zr = _wave(p / pr, cr, gr)
+    return (zl * (vl - (p - pl) / wl) + zr * (vr + (p - pr) / wr)) / (zl + zr)
 
 
 @numba.njit(cache=True, inline="always")
@@ -68,3 +88,10 @@ def alfven_star(rho_l, vperp_l, bperp_l, rho_r, vperp_r, bperp_r, sign_b):
     vs = (sl * vperp_l + sr * vperp_r + sign_b * (bperp_r - bperp_l)) * inv
     bs = (sr * bperp_l + sl * bperp_r + sign_b * sl * sr * (vperp_r - vperp_l)) * inv
     return vs, bs
+
+
+@numba.njit(cache=True, inline="always")
+def alfven_field_star(sqrt_rho_l, vperp_l, bperp_l, sqrt_rho_r, vperp_r, bperp_r, sign_b):
+    """B*_perp of `alfven_star`, from precomputed sqrt(rho) (the pair loop needs only B*_perp)."""
+    return (sqrt_rho_r * bperp_l + sqrt_rho_l * bperp_r
+            + sign_b * sqrt_rho_l * sqrt_rho_r * (vperp_r - vperp_l)) / (sqrt_rho_l + sqrt_rho_r)
