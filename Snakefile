@@ -11,8 +11,9 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/linear.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/checks.smk"
-# The particle-simulation half (Figs 8-11) goes in workflow/rules/simulate.smk: include it here and
-# append its figure files to FIGURE_FILES (common.smk), and rule `all` and the benchmark merge pick them up.
+# The particle-simulation half (Figs 8-11) goes in workflow/rules/simulate.smk, included here: its
+# rules append their figure files to FIGURE_FILES and benchmark files to BENCHMARK_FILES (common.smk),
+# so rule `all` and the benchmark merge pick them up; spmrepro/figures/FIGURES lists the numbers.
 include: "workflow/rules/bench.smk"
 
 

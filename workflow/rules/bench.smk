@@ -8,6 +8,9 @@ rule merge_benchmarks:
         "results/benchmarks.tsv",
     log:
         "results/logs/merge_benchmarks.log",
+    benchmark:
+        # its own cost is not in the merged table (it would have to read its own output)
+        "results/benchmarks/merge_benchmarks.tsv"
     conda:
         ENV
     script:
