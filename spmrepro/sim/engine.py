@@ -84,6 +84,7 @@ class Engine:
         self.physics = physics
         self.radius = physics.kernel.support
         self.cnorm = physics.kernel.norm(2)
+        self._capacity = 64
         box.wrap(state.x)
         self.rates = self.evaluate() if rates is None else rates
         self.dt = self.timestep(self.rates)
@@ -121,7 +122,8 @@ class Engine:
             ghosts = make_ghosts(s.x, self.box, self.radius * float(hs.max()))
             parent = np.concatenate([np.arange(s.n), ghosts.parent])
             x_ext = np.concatenate([s.x, ghosts.x])
-            nl = find_neighbours(x_ext, hs[parent], s.n, self.radius)
+            nl = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._capacity)
+            self._capacity = nl.capacity
             status = np.empty(s.n, dtype=np.int64)
             iterations = _density.solve_density(
                 s.n, x_ext, s.m[parent], s.h, hs, nl.start, nl.nbr, self.physics.kernel.kid, self.cnorm,

@@ -7,7 +7,7 @@ Boundaries are realised by ghost particles appended after the N real ones:
 Corner ghosts are the products of both. Ghosts carry the parent's properties, so the pair loops see a
 plain set of positions and never apply a minimum image.
 
-The neighbour list is compressed-row: for real particle a, the neighbours are
+The neighbour list is compressed-row (built in one pass through a padded buffer): for real particle a, the neighbours are
 nbr[start[a]:start[a+1]], indices into the extended (real + ghost) arrays, chosen with the
 gather-and-scatter criterion r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search
 smoothing length >= h), so every pair sum is symmetric.
@@ -133,31 +133,36 @@ def _cell_sort(x, lo, cell, ncx, ncy):
 
 
 @numba.njit(parallel=True, **JIT)
-def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, count_only, nbr_start, nbr):
-    counts = np.zeros(n_real, dtype=np.int64)
+def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, cap, buf, counts):
+    """One pass over the 3x3 cells around each real particle; the first `cap` hits go to buf[a]."""
+    xs = x[order]
+    hss = hs[order]
     for a in prange(n_real):
         xa = x[a, 0]
         ya = x[a, 1]
+        hsa = hs[a]
         ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
         iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
-        k = 0 if count_only else nbr_start[a]
         c = 0
         for jx in range(max(ix - 1, 0), min(ix + 2, ncx)):
-            for jy in range(max(iy - 1, 0), min(iy + 2, ncy)):
-                cc = jx * ncy + jy
-                for p in range(start[cc], start[cc + 1]):
-                    b = order[p]
-                    if b == a:
-                        continue
-                    dx = xa - x[b, 0]
-                    dy = ya - x[b, 1]
-                    reach = radius * max(hs[a], hs[b])
-                    if dx * dx + dy * dy < reach * reach:
-                        if not count_only:
-                            nbr[k + c] = b
-                        c += 1
+            cc0 = jx * ncy
+            for p in range(start[cc0 + max(iy - 1, 0)], start[cc0 + min(iy + 2, ncy)]):
+                dx = xa - xs[p, 0]
+                dy = ya - xs[p, 1]
+                reach = radius * max(hsa, hss[p])
+                if dx * dx + dy * dy < reach * reach and order[p] != a:
+                    if c < cap:
+                        buf[a, c] = order[p]
+                    c += 1
         counts[a] = c
-    return counts
+
+
+@numba.njit(parallel=True, **JIT)
+def _compact(buf, counts, nbr_start, nbr):
+    for a in prange(counts.size):
+        k = nbr_start[a]
+        for c in range(counts[a]):
+            nbr[k + c] = buf[a, c]
 
 
 @dataclass
@@ -166,6 +171,7 @@ class NeighbourList:
 
     start: np.ndarray
     nbr: np.ndarray
+    capacity: int = 64
 
     @property
     def mean_count(self) -> float:
@@ -173,18 +179,30 @@ class NeighbourList:
         return float(self.nbr.size) / max(n, 1)
 
 
-def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float) -> NeighbourList:
-    """All b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles."""
+def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float,
+                    capacity: int = 64) -> NeighbourList:
+    """All b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles.
+
+    `capacity`: per-particle buffer width of the single-pass scan (pass the previous list's
+    `capacity`); a wider one is allocated and the scan repeated if some particle has more.
+    """
     lo = x_ext.min(axis=0)
     span = x_ext.max(axis=0) - lo
     cell = radius * float(hs_ext.max())
     ncx = max(1, int(span[0] / cell))
     ncy = max(1, int(span[1] / cell))
     start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
-    dummy_s = np.empty(0, dtype=np.int64)
-    counts = _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, True, dummy_s, dummy_s)
+    counts = np.empty(n_real, dtype=np.int64)
+    cap = capacity
+    while True:
+        buf = np.empty((n_real, cap), dtype=np.int64)
+        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, cap, buf, counts)
+        most = int(counts.max()) if n_real else 0
+        if most <= cap:
+            break
+        cap = most + 8
     nbr_start = np.zeros(n_real + 1, dtype=np.int64)
     np.cumsum(counts, out=nbr_start[1:])
     nbr = np.empty(int(nbr_start[-1]), dtype=np.int64)
-    _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, False, nbr_start, nbr)
-    return NeighbourList(nbr_start, nbr)
+    _compact(buf, counts, nbr_start, nbr)
+    return NeighbourList(nbr_start, nbr, max(most + 8, 16))
