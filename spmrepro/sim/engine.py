@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from ..errors import InputError
@@ -162,8 +163,10 @@ class Engine:
         div_B = np.empty(s.n)
         div_v = np.empty(s.n)
         vsig = np.empty(s.n)
-        rates(s.n, tab, grad_ext, nl.start, nl.nbr, ph.kernel.kid, ph.stress, ph.xi, ph.eos.gamma, ph.eos.adiabatic,
-              ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2], dv, db, du, div_B, div_v, vsig)
+        partner = np.concatenate([np.arange(s.n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
+        rates(s.n, tab, grad_ext, partner, nl.start, nl.nbr, ph.kernel.kid, ph.stress, ph.xi, ph.eos.gamma, ph.eos.adiabatic,
+              ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2],
+              numba.get_num_threads(), dv, db, du, div_B, div_v, vsig)
         if ph.gravity is not None:
             dv += ph.gravity.acceleration(s.x, s.t)
         c_h = float(cf.max())

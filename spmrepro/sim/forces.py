@@ -1,8 +1,9 @@
 """The pair loops: gradients for reconstruction, and every rate of change (spec §5, §6, §7).
 
-One numba loop, parallel over real particles a; each a gathers over its neighbours b, so no writes
-race. Pair terms are written so that the a-b and b-a evaluations are exact negatives (total momentum
-is then conserved to round-off for xi = 0). Magnetic fields are HL units (no 4 pi).
+`gradients` gathers over neighbours, parallel over particles. `rates` evaluates each pair once and
+scatters its antisymmetric force to both particles (one buffer per thread chunk, so no writes race),
+which halves the pair work and conserves total momentum to round-off for xi = 0. Magnetic fields
+are HL units (no 4 pi).
 
 Notation (spec §3, §5.3, §6.6): e = (x_a - x_b)/r, F_a = dW/dr(r, h_a) <= 0,
 A_a = F_a / (Omega_a rho_a^2), g_ab = A_a + A_b, Fbar = (F_a/Omega_a + F_b/Omega_b)/2,
@@ -125,182 +126,243 @@ def _fast_speed_along(cs2, bx, by, ex, ey, rho):
     return math.sqrt(0.5 * (s + math.sqrt(disc)))
 
 
+# accumulator columns of the half-pair scatter
+(A_FX, A_FY, A_XI, A_INDX, A_INDY, A_DISX, A_DISY, A_DIVB, A_DIVV, A_HEAT, A_VSIG) = range(11)
+N_ACC = 11
+
+
 @numba.njit(parallel=True, **JIT)
-def rates(n_real, tab, grad, start, nbr, kid, stress, xi, gamma, adiabatic, cleaning, second_order,
-          alpha_v, alpha_b, alpha_u, dv, db, du, divB, divv, vsig):
-    """Accumulate dv/dt, d(B/rho)/dt, du/dt, div B, div v and the timestep signal speed for a < n_real.
+def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, gamma, adiabatic, cleaning, second_order,
+          alpha_v, alpha_b, alpha_u, n_chunk, dv, db, du, divB, divv, vsig):
+    """dv/dt, d(B/rho)/dt, du/dt, div B, div v and the timestep signal speed of the real particles.
+
+    Each physical pair is evaluated once and its terms are added to both particles (half-pair
+    scatter into one buffer per chunk of particles; n_chunk = the number of threads). partner[b] for an extended index b is the real
+    particle that receives b's side of the pair: b itself (real), the parent of a periodic image, or -1
+    for a mirror ghost (the wall's reaction is not a particle's: the pair is one-sided, and the
+    mirror partner computes its own). A pair is taken from the side with the smaller real index;
+    periodic images of a particle itself contribute exactly zero (v_ab = 0, Delta B = 0, and the +e and
+    -e images cancel) and are skipped.
 
     gamma: adiabatic index used in the reconstructed sound speed (1 for isothermal, P = c^2 rho).
     alpha_v, alpha_b, alpha_u: artificial viscosity/resistivity/conductivity (used by ARTIFICIAL only).
     Cleaning adds -grad(psi)/rho to d(B/rho)/dt in the conjugate form of spec §7.
     """
-    for a in prange(n_real):
-        inv_ha = tab[a, INV_H]
-        kfa = tab[a, KFAC]
-        rhoa = tab[a, RHO]
-        ioma = tab[a, INV_OMEGA]
-        afa = tab[a, A_FAC]
-        pa = tab[a, PRESS]
-        bax = tab[a, BX]
-        bay = tab[a, BY]
-        ba2 = bax * bax + bay * bay
-        vax = tab[a, VX]
-        vay = tab[a, VY]
-        fx = 0.0
-        fy = 0.0
-        xi_sum = 0.0
-        indx = 0.0
-        indy = 0.0
-        dissx = 0.0
-        dissy = 0.0
-        div_b = 0.0
-        div_v = 0.0
-        heat = 0.0
-        vmax = 0.0
-        for k in range(start[a], start[a + 1]):
-            b = nbr[k]
-            dx = tab[a, X] - tab[b, X]
-            dy = tab[a, Y] - tab[b, Y]
-            r = math.sqrt(dx * dx + dy * dy)
-            fa = kfa * shape_d1(kid, r * inv_ha)
-            fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
-            if (fa == 0.0 and fb == 0.0) or r == 0.0:
-                continue
-            inv_r = 1.0 / r
-            ex = dx * inv_r
-            ey = dy * inv_r
-            rhob = tab[b, RHO]
-            iomb = tab[b, INV_OMEGA]
-            afb = tab[b, A_FAC]
-            pb = tab[b, PRESS]
-            mb = tab[b, MASS]
-            aa = fa * afa
-            ab = fb * afb
-            g = aa + ab
-            bbx = tab[b, BX]
-            bby = tab[b, BY]
-            vbx = tab[b, VX]
-            vby = tab[b, VY]
-            bae = bax * ex + bay * ey
-            bbe = bbx * ex + bby * ey
-            vabx = vax - vbx
-            vaby = vay - vby
-            vdote = vabx * ex + vaby * ey
-            pta = pa + 0.5 * ba2
-            ptb = pb + 0.5 * (bbx * bbx + bby * bby)
-            tax = -pta * ex + bax * bae
-            tay = -pta * ey + bay * bae
-            tbx = -ptb * ex + bbx * bbe
-            tby = -ptb * ey + bby * bbe
-            stdx = aa * tax + ab * tbx
-            stdy = aa * tay + ab * tby
-            if stress == CENTRAL:
-                pfx = 0.5 * g * (tax + tbx)
-                pfy = 0.5 * g * (tay + tby)
-            elif stress == ARTIFICIAL:
-                pfx = stdx
-                pfy = stdy
-                fbar = 0.5 * (fa * ioma + fb * iomb)
-                rhobar = 0.5 * (rhoa + rhob)
-                vfa = _fast_speed_along(tab[a, CS2], bax, bay, ex, ey, rhoa)
-                vfb = _fast_speed_along(tab[b, CS2], bbx, bby, ex, ey, rhob)
-                if vdote < 0.0:
-                    visc = alpha_v * (0.5 * (vfa + vfb) - vdote) / rhobar * vdote * fbar
-                    pfx += visc * ex
-                    pfy += visc * ey
-                kres = alpha_b * 0.5 * (vfa + vfb) / (rhobar * rhobar) * fbar
-                dbx = bax - bbx
-                dby = bay - bby
-                dissx += mb * kres * dbx
-                dissy += mb * kres * dby
-                if adiabatic:
-                    heat -= 0.5 * mb * kres * (dbx * dbx + dby * dby)
-                    vsig_u = math.sqrt(abs(pa - pb) / rhobar)
-                    heat += mb * alpha_u * vsig_u / rhobar * (tab[a, U] - tab[b, U]) * fbar
-            else:
-                epx = -ey
-                epy = ex
-                bpar = 0.5 * (bae + bbe)
-                sign_b = 1.0 if bpar >= 0.0 else -1.0
-                bperp_a = bax * epx + bay * epy
-                bperp_b = bbx * epx + bby * epy
-                vpar_a = vax * ex + vay * ey
-                vpar_b = vbx * ex + vby * ey
-                rho_r = rhoa
-                rho_l = rhob
-                p_r = pa
-                p_l = pb
-                v_r = vpar_a
-                v_l = vpar_b
-                if second_order:
-                    cpa = math.sqrt(tab[a, CS2] + bperp_a * bperp_a / rhoa)
-                    cpb = math.sqrt(tab[b, CS2] + bperp_b * bperp_b / rhob)
-                    if C_SHOCK * (-vdote) <= min(cpa, cpb):
-                        rho_r = rhoa - _half_jump(rhoa, rhob, r * (grad[a, 0] * ex + grad[a, 1] * ey))
-                        rho_l = rhob + _half_jump(rhoa, rhob, r * (grad[b, 0] * ex + grad[b, 1] * ey))
-                        p_r = pa - _half_jump(pa, pb, r * (grad[a, 2] * ex + grad[a, 3] * ey))
-                        p_l = pb + _half_jump(pa, pb, r * (grad[b, 2] * ex + grad[b, 3] * ey))
-                        sva = (ex * (grad[a, 4] * ex + grad[a, 5] * ey) + ey * (grad[a, 6] * ex + grad[a, 7] * ey))
-                        svb = (ex * (grad[b, 4] * ex + grad[b, 5] * ey) + ey * (grad[b, 6] * ex + grad[b, 7] * ey))
-                        if sva * svb > 0.0:
-                            v_r = vpar_a - _half_jump(vpar_a, vpar_b, r * sva)
-                            v_l = vpar_b + _half_jump(vpar_a, vpar_b, r * svb)
-                        if rho_r <= 0.0 or rho_l <= 0.0:
-                            rho_r = rhoa
-                            rho_l = rhob
-                        if p_r <= 0.0 or p_l <= 0.0:
-                            p_r = pa
-                            p_l = pb
-                ptr = p_r + 0.5 * bperp_a * bperp_a
-                ptl = p_l + 0.5 * bperp_b * bperp_b
-                imp2r = gamma * p_r + bperp_a * bperp_a  # C^2 = rho^2 c_perp^2 = rho (gamma P + B_perp^2)
-                imp2l = gamma * p_l + bperp_b * bperp_b
-                cr = math.sqrt(rho_r * imp2r)
-                cl = math.sqrt(rho_l * imp2l)
-                p_star = total_pressure_star(ptl, v_l, cl, imp2l / ptl, ptr, v_r, cr, imp2r / ptr)
-                vperp_a = vax * epx + vay * epy
-                vperp_b = vbx * epx + vby * epy
-                bperp_star = alfven_field_star(tab[b, SQRT_RHO], vperp_b, bperp_b, tab[a, SQRT_RHO], vperp_a,
-                                               bperp_a, sign_b)
-                pn = -(p_star - 0.5 * bpar * bpar)
-                pt = bpar * bperp_star
-                pfx = g * (pn * ex + pt * epx)
-                pfy = g * (pn * ey + pt * epy)
-                fbar = 0.5 * (fa * ioma + fb * iomb)
-                rhobar = 0.5 * (rhoa + rhob)
-                inv_sqrt = 1.0 / math.sqrt(rhobar)
-                kres = abs(bpar) * inv_sqrt * (inv_sqrt * inv_sqrt) * (inv_sqrt * inv_sqrt) * fbar
+    acc = np.zeros((n_chunk, n_real, N_ACC))
+    for c in prange(n_chunk):
+        for a in range(c * n_real // n_chunk, (c + 1) * n_real // n_chunk):
+            inv_ha = tab[a, INV_H]
+            kfa = tab[a, KFAC]
+            rhoa = tab[a, RHO]
+            ioma = tab[a, INV_OMEGA]
+            afa = tab[a, A_FAC]
+            pa = tab[a, PRESS]
+            ma = tab[a, MASS]
+            bax = tab[a, BX]
+            bay = tab[a, BY]
+            ba2 = bax * bax + bay * bay
+            vax = tab[a, VX]
+            vay = tab[a, VY]
+            fx = 0.0
+            fy = 0.0
+            xi_sum = 0.0
+            indx = 0.0
+            indy = 0.0
+            dissx = 0.0
+            dissy = 0.0
+            div_b = 0.0
+            div_v = 0.0
+            heat = 0.0
+            vmax = tab[a, CF]
+            for k in range(start[a], start[a + 1]):
+                b = nbr[k]
+                t = partner[b]
+                if 0 <= t <= a:
+                    continue
+                dx = tab[a, X] - tab[b, X]
+                dy = tab[a, Y] - tab[b, Y]
+                r = math.sqrt(dx * dx + dy * dy)
+                fa = kfa * shape_d1(kid, r * inv_ha)
+                fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
+                if (fa == 0.0 and fb == 0.0) or r == 0.0:
+                    continue
+                inv_r = 1.0 / r
+                ex = dx * inv_r
+                ey = dy * inv_r
+                rhob = tab[b, RHO]
+                iomb = tab[b, INV_OMEGA]
+                afb = tab[b, A_FAC]
+                pb = tab[b, PRESS]
+                mb = tab[b, MASS]
+                aa = fa * afa
+                ab = fb * afb
+                g = aa + ab
+                bbx = tab[b, BX]
+                bby = tab[b, BY]
+                vbx = tab[b, VX]
+                vby = tab[b, VY]
+                bae = bax * ex + bay * ey
+                bbe = bbx * ex + bby * ey
+                vabx = vax - vbx
+                vaby = vay - vby
+                vdote = vabx * ex + vaby * ey
                 dbx = bax - bbx
                 dby = bay - bby
                 dbe = dbx * ex + dby * ey
-                dpx = dbx - ex * dbe
-                dpy = dby - ey * dbe
-                dissx += mb * kres * dpx
-                dissy += mb * kres * dpy
+                pta = pa + 0.5 * ba2
+                ptb = pb + 0.5 * (bbx * bbx + bby * bby)
+                tax = -pta * ex + bax * bae
+                tay = -pta * ey + bay * bae
+                tbx = -ptb * ex + bbx * bbe
+                tby = -ptb * ey + bby * bbe
+                stdx = aa * tax + ab * tbx
+                stdy = aa * tay + ab * tby
+                # pair terms: force pf, dissipative field change dd (both antisymmetric),
+                # heat q (symmetric), conduction cond (antisymmetric); per unit partner mass
+                ddx = 0.0
+                ddy = 0.0
+                q = 0.0
+                cond = 0.0
+                if stress == CENTRAL:
+                    pfx = 0.5 * g * (tax + tbx)
+                    pfy = 0.5 * g * (tay + tby)
+                elif stress == ARTIFICIAL:
+                    pfx = stdx
+                    pfy = stdy
+                    fbar = 0.5 * (fa * ioma + fb * iomb)
+                    rhobar = 0.5 * (rhoa + rhob)
+                    vfa = _fast_speed_along(tab[a, CS2], bax, bay, ex, ey, rhoa)
+                    vfb = _fast_speed_along(tab[b, CS2], bbx, bby, ex, ey, rhob)
+                    if vdote < 0.0:
+                        visc = alpha_v * (0.5 * (vfa + vfb) - vdote) / rhobar * vdote * fbar
+                        pfx += visc * ex
+                        pfy += visc * ey
+                    kres = alpha_b * 0.5 * (vfa + vfb) / (rhobar * rhobar) * fbar
+                    ddx = kres * dbx
+                    ddy = kres * dby
+                    if adiabatic:
+                        q = -0.5 * kres * (dbx * dbx + dby * dby)
+                        cond = alpha_u * math.sqrt(abs(pa - pb) / rhobar) / rhobar * (tab[a, U] - tab[b, U]) * fbar
+                else:
+                    epx = -ey
+                    epy = ex
+                    bpar = 0.5 * (bae + bbe)
+                    sign_b = 1.0 if bpar >= 0.0 else -1.0
+                    bperp_a = bax * epx + bay * epy
+                    bperp_b = bbx * epx + bby * epy
+                    vpar_a = vax * ex + vay * ey
+                    vpar_b = vbx * ex + vby * ey
+                    rho_r = rhoa
+                    rho_l = rhob
+                    p_r = pa
+                    p_l = pb
+                    v_r = vpar_a
+                    v_l = vpar_b
+                    if second_order:
+                        cpa = math.sqrt(tab[a, CS2] + bperp_a * bperp_a / rhoa)
+                        cpb = math.sqrt(tab[b, CS2] + bperp_b * bperp_b / rhob)
+                        if C_SHOCK * (-vdote) <= min(cpa, cpb):
+                            rho_r = rhoa - _half_jump(rhoa, rhob, r * (grad[a, 0] * ex + grad[a, 1] * ey))
+                            rho_l = rhob + _half_jump(rhoa, rhob, r * (grad[b, 0] * ex + grad[b, 1] * ey))
+                            p_r = pa - _half_jump(pa, pb, r * (grad[a, 2] * ex + grad[a, 3] * ey))
+                            p_l = pb + _half_jump(pa, pb, r * (grad[b, 2] * ex + grad[b, 3] * ey))
+                            sva = ex * (grad[a, 4] * ex + grad[a, 5] * ey) + ey * (grad[a, 6] * ex + grad[a, 7] * ey)
+                            svb = ex * (grad[b, 4] * ex + grad[b, 5] * ey) + ey * (grad[b, 6] * ex + grad[b, 7] * ey)
+                            if sva * svb > 0.0:
+                                v_r = vpar_a - _half_jump(vpar_a, vpar_b, r * sva)
+                                v_l = vpar_b + _half_jump(vpar_a, vpar_b, r * svb)
+                            if rho_r <= 0.0 or rho_l <= 0.0:
+                                rho_r = rhoa
+                                rho_l = rhob
+                            if p_r <= 0.0 or p_l <= 0.0:
+                                p_r = pa
+                                p_l = pb
+                    ptr = p_r + 0.5 * bperp_a * bperp_a
+                    ptl = p_l + 0.5 * bperp_b * bperp_b
+                    imp2r = gamma * p_r + bperp_a * bperp_a  # C^2 = rho^2 c_perp^2 = rho (gamma P + B_perp^2)
+                    imp2l = gamma * p_l + bperp_b * bperp_b
+                    cr = math.sqrt(rho_r * imp2r)
+                    cl = math.sqrt(rho_l * imp2l)
+                    p_star = total_pressure_star(ptl, v_l, cl, imp2l / ptl, ptr, v_r, cr, imp2r / ptr)
+                    vperp_a = vax * epx + vay * epy
+                    vperp_b = vbx * epx + vby * epy
+                    bperp_star = alfven_field_star(tab[b, SQRT_RHO], vperp_b, bperp_b, tab[a, SQRT_RHO], vperp_a,
+                                                   bperp_a, sign_b)
+                    pn = -(p_star - 0.5 * bpar * bpar)
+                    pt = bpar * bperp_star
+                    pfx = g * (pn * ex + pt * epx)
+                    pfy = g * (pn * ey + pt * epy)
+                    fbar = 0.5 * (fa * ioma + fb * iomb)
+                    rhobar = 0.5 * (rhoa + rhob)
+                    inv_sqrt = 1.0 / math.sqrt(rhobar)
+                    kres = abs(bpar) * inv_sqrt * (inv_sqrt * inv_sqrt) * (inv_sqrt * inv_sqrt) * fbar
+                    ddx = kres * (dbx - ex * dbe)
+                    ddy = kres * (dby - ey * dbe)
+                    if adiabatic:
+                        q = -0.5 * kres * ((dbx - ex * dbe) ** 2 + (dby - ey * dbe) ** 2)
                 if adiabatic:
-                    heat -= 0.5 * mb * kres * (dpx * dpx + dpy * dpy)
-            fx += mb * pfx
-            fy += mb * pfy
-            if adiabatic:
-                heat -= 0.5 * mb * (vabx * (pfx - stdx) + vaby * (pfy - stdy))
-            xi_sum += mb * (bae * aa + bbe * fa * afb)
-            indx += mb * vabx * bae * fa
-            indy += mb * vaby * bae * fa
-            div_b += mb * ((bax - bbx) * ex + (bay - bby) * ey) * fa
-            div_v += mb * vdote * fa
-            if cleaning:
-                cl_ = mb * (tab[a, PSI] * aa + tab[b, PSI] * ab)
-                dissx -= cl_ * ex
-                dissy -= cl_ * ey
-            s = 0.5 * (tab[a, CF] + tab[b, CF]) + abs(vdote)
-            if s > vmax:
-                vmax = s
-        dv[a, 0] = fx - xi * bax * xi_sum
-        dv[a, 1] = fy - xi * bay * xi_sum
-        db[a, 0] = -afa * indx + dissx
-        db[a, 1] = -afa * indy + dissy
-        divB[a] = -div_b * ioma / rhoa
-        divv[a] = -div_v * ioma / rhoa
+                    q -= 0.5 * (vabx * (pfx - stdx) + vaby * (pfy - stdy))
+                s = 0.5 * (tab[a, CF] + tab[b, CF]) + abs(vdote)
+                fx += mb * pfx
+                fy += mb * pfy
+                xi_sum += mb * (bae * aa + bbe * fa * afb)
+                indx += mb * vabx * bae * fa
+                indy += mb * vaby * bae * fa
+                dissx += mb * ddx
+                dissy += mb * ddy
+                div_b += mb * dbe * fa
+                div_v += mb * vdote * fa
+                heat += mb * (q + cond)
+                if cleaning:
+                    clx = (tab[a, PSI] * aa + tab[b, PSI] * ab) * ex
+                    cly = (tab[a, PSI] * aa + tab[b, PSI] * ab) * ey
+                    dissx -= mb * clx
+                    dissy -= mb * cly
+                if s > vmax:
+                    vmax = s
+                if t >= 0:
+                    other = acc[c, t]
+                    other[A_FX] -= ma * pfx
+                    other[A_FY] -= ma * pfy
+                    other[A_XI] -= ma * (bbe * ab + bae * fb * afa)
+                    other[A_INDX] += ma * vabx * bbe * fb
+                    other[A_INDY] += ma * vaby * bbe * fb
+                    other[A_DISX] -= ma * ddx
+                    other[A_DISY] -= ma * ddy
+                    other[A_DIVB] += ma * dbe * fb
+                    other[A_DIVV] += ma * vdote * fb
+                    other[A_HEAT] += ma * (q - cond)
+                    if cleaning:
+                        other[A_DISX] += ma * clx
+                        other[A_DISY] += ma * cly
+                    if s > other[A_VSIG]:
+                        other[A_VSIG] = s
+            mine = acc[c, a]
+            mine[A_FX] += fx
+            mine[A_FY] += fy
+            mine[A_XI] += xi_sum
+            mine[A_INDX] += indx
+            mine[A_INDY] += indy
+            mine[A_DISX] += dissx
+            mine[A_DISY] += dissy
+            mine[A_DIVB] += div_b
+            mine[A_DIVV] += div_v
+            mine[A_HEAT] += heat
+            if vmax > mine[A_VSIG]:
+                mine[A_VSIG] = vmax
+    for a in prange(n_real):
+        tot = np.zeros(N_ACC)
+        for c in range(n_chunk):
+            for i in range(N_ACC - 1):
+                tot[i] += acc[c, a, i]
+            tot[A_VSIG] = max(tot[A_VSIG], acc[c, a, A_VSIG])
+        afa = tab[a, A_FAC]
+        dv[a, 0] = tot[A_FX] - xi * tab[a, BX] * tot[A_XI]
+        dv[a, 1] = tot[A_FY] - xi * tab[a, BY] * tot[A_XI]
+        db[a, 0] = -afa * tot[A_INDX] + tot[A_DISX]
+        db[a, 1] = -afa * tot[A_INDY] + tot[A_DISY]
+        divB[a] = -tot[A_DIVB] * tab[a, INV_OMEGA] / tab[a, RHO]
+        divv[a] = -tot[A_DIVV] * tab[a, INV_OMEGA] / tab[a, RHO]
         if adiabatic:
-            du[a] = pa * afa * div_v + heat
-        vsig[a] = vmax
+            du[a] = tab[a, PRESS] * afa * tot[A_DIVV] + tot[A_HEAT]
+        vsig[a] = tot[A_VSIG]
