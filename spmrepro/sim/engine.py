@@ -150,10 +150,12 @@ class Engine:
         ext = lambda a: self._extend(ghosts, a)  # noqa: E731
         tab = pack(x_ext, self._extend_vector(ghosts, s.v), ext(B), ext(s.m), ext(s.h), ext(s.rho), ext(s.omega),
                    ext(P), ext(cs2), ext(cf), ext(s.u), ext(s.psi), self.cnorm)
+        partner = np.concatenate([np.arange(s.n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
+        n_chunk = numba.get_num_threads()
         second = ph.stress == RIEMANN and ph.second_order
         if second:
             grad = np.empty((s.n, N_GRAD))
-            gradients(s.n, tab, nl.start, nl.nbr, ph.kernel.kid, grad)
+            gradients(s.n, tab, partner, nl.start, nl.nbr, ph.kernel.kid, n_chunk, grad)
             grad_ext = self._extend_gradients(ghosts, grad)
         else:
             grad_ext = np.empty((0, N_GRAD))
@@ -163,10 +165,9 @@ class Engine:
         div_B = np.empty(s.n)
         div_v = np.empty(s.n)
         vsig = np.empty(s.n)
-        partner = np.concatenate([np.arange(s.n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
         rates(s.n, tab, grad_ext, partner, nl.start, nl.nbr, ph.kernel.kid, ph.stress, ph.xi, ph.eos.gamma, ph.eos.adiabatic,
               ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2],
-              numba.get_num_threads(), dv, db, du, div_B, div_v, vsig)
+              n_chunk, dv, db, du, div_B, div_v, vsig)
         if ph.gravity is not None:
             dv += ph.gravity.acceleration(s.x, s.t)
         c_h = float(cf.max())

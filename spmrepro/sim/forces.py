@@ -68,36 +68,59 @@ def pack(x, v, B, m, h, rho, omega, P, cs2, cf, u, psi, cnorm):
 
 
 @numba.njit(parallel=True, **JIT)
-def gradients(n_real, tab, start, nbr, kid, grad):
-    """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3)."""
+def gradients(n_real, tab, partner, start, nbr, kid, n_chunk, grad):
+    """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
+
+    Half-pair scatter as in `rates`: b's side of the pair is m_a/rho_a (q_b - q_a) e F_b.
+    """
+    acc = np.zeros((n_chunk, n_real, N_GRAD))
+    for c in prange(n_chunk):
+        for a in range(c * n_real // n_chunk, (c + 1) * n_real // n_chunk):
+            inv_ha = tab[a, INV_H]
+            vol_a = tab[a, VOL]
+            for k in range(start[a], start[a + 1]):
+                b = nbr[k]
+                t = partner[b]
+                if 0 <= t <= a:
+                    continue
+                dx = tab[a, X] - tab[b, X]
+                dy = tab[a, Y] - tab[b, Y]
+                r = math.sqrt(dx * dx + dy * dy)
+                if r == 0.0:
+                    continue
+                fa = tab[a, KFAC] * shape_d1(kid, r * inv_ha)
+                fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
+                ex = dx / r
+                ey = dy / r
+                d0 = tab[b, RHO] - tab[a, RHO]
+                d1 = tab[b, PRESS] - tab[a, PRESS]
+                d2 = tab[b, VX] - tab[a, VX]
+                d3 = tab[b, VY] - tab[a, VY]
+                w = tab[b, VOL] * fa
+                acc[c, a, 0] += d0 * w * ex
+                acc[c, a, 1] += d0 * w * ey
+                acc[c, a, 2] += d1 * w * ex
+                acc[c, a, 3] += d1 * w * ey
+                acc[c, a, 4] += d2 * w * ex
+                acc[c, a, 5] += d2 * w * ey
+                acc[c, a, 6] += d3 * w * ex
+                acc[c, a, 7] += d3 * w * ey
+                if t >= 0:
+                    w = vol_a * fb
+                    acc[c, t, 0] += d0 * w * ex
+                    acc[c, t, 1] += d0 * w * ey
+                    acc[c, t, 2] += d1 * w * ex
+                    acc[c, t, 3] += d1 * w * ey
+                    acc[c, t, 4] += d2 * w * ex
+                    acc[c, t, 5] += d2 * w * ey
+                    acc[c, t, 6] += d3 * w * ex
+                    acc[c, t, 7] += d3 * w * ey
     for a in prange(n_real):
-        acc = np.zeros(N_GRAD)
-        inv_ha = tab[a, INV_H]
-        for k in range(start[a], start[a + 1]):
-            b = nbr[k]
-            dx = tab[a, X] - tab[b, X]
-            dy = tab[a, Y] - tab[b, Y]
-            r = math.sqrt(dx * dx + dy * dy)
-            fa = tab[a, KFAC] * shape_d1(kid, r * inv_ha)
-            if fa == 0.0 or r == 0.0:
-                continue
-            w = tab[b, VOL] * fa / r
-            wx = w * dx
-            wy = w * dy
-            dq = tab[b, RHO] - tab[a, RHO]
-            acc[0] += dq * wx
-            acc[1] += dq * wy
-            dq = tab[b, PRESS] - tab[a, PRESS]
-            acc[2] += dq * wx
-            acc[3] += dq * wy
-            dq = tab[b, VX] - tab[a, VX]
-            acc[4] += dq * wx
-            acc[5] += dq * wy
-            dq = tab[b, VY] - tab[a, VY]
-            acc[6] += dq * wx
-            acc[7] += dq * wy
         for i in range(N_GRAD):
-            grad[a, i] = acc[i]
+            total = 0.0
+            for c in range(n_chunk):
+                total += acc[c, a, i]
+            grad[a, i] = total
 
 
 @numba.njit(inline="always")
@@ -321,35 +344,33 @@ def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, gamma, adiaba
                 if s > vmax:
                     vmax = s
                 if t >= 0:
-                    other = acc[c, t]
-                    other[A_FX] -= ma * pfx
-                    other[A_FY] -= ma * pfy
-                    other[A_XI] -= ma * (bbe * ab + bae * fb * afa)
-                    other[A_INDX] += ma * vabx * bbe * fb
-                    other[A_INDY] += ma * vaby * bbe * fb
-                    other[A_DISX] -= ma * ddx
-                    other[A_DISY] -= ma * ddy
-                    other[A_DIVB] += ma * dbe * fb
-                    other[A_DIVV] += ma * vdote * fb
-                    other[A_HEAT] += ma * (q - cond)
+                    acc[c, t, A_FX] -= ma * pfx
+                    acc[c, t, A_FY] -= ma * pfy
+                    acc[c, t, A_XI] -= ma * (bbe * ab + bae * fb * afa)
+                    acc[c, t, A_INDX] += ma * vabx * bbe * fb
+                    acc[c, t, A_INDY] += ma * vaby * bbe * fb
+                    acc[c, t, A_DISX] -= ma * ddx
+                    acc[c, t, A_DISY] -= ma * ddy
+                    acc[c, t, A_DIVB] += ma * dbe * fb
+                    acc[c, t, A_DIVV] += ma * vdote * fb
+                    acc[c, t, A_HEAT] += ma * (q - cond)
                     if cleaning:
-                        other[A_DISX] += ma * clx
-                        other[A_DISY] += ma * cly
-                    if s > other[A_VSIG]:
-                        other[A_VSIG] = s
-            mine = acc[c, a]
-            mine[A_FX] += fx
-            mine[A_FY] += fy
-            mine[A_XI] += xi_sum
-            mine[A_INDX] += indx
-            mine[A_INDY] += indy
-            mine[A_DISX] += dissx
-            mine[A_DISY] += dissy
-            mine[A_DIVB] += div_b
-            mine[A_DIVV] += div_v
-            mine[A_HEAT] += heat
-            if vmax > mine[A_VSIG]:
-                mine[A_VSIG] = vmax
+                        acc[c, t, A_DISX] += ma * clx
+                        acc[c, t, A_DISY] += ma * cly
+                    if s > acc[c, t, A_VSIG]:
+                        acc[c, t, A_VSIG] = s
+            acc[c, a, A_FX] += fx
+            acc[c, a, A_FY] += fy
+            acc[c, a, A_XI] += xi_sum
+            acc[c, a, A_INDX] += indx
+            acc[c, a, A_INDY] += indy
+            acc[c, a, A_DISX] += dissx
+            acc[c, a, A_DISY] += dissy
+            acc[c, a, A_DIVB] += div_b
+            acc[c, a, A_DIVV] += div_v
+            acc[c, a, A_HEAT] += heat
+            if vmax > acc[c, a, A_VSIG]:
+                acc[c, a, A_VSIG] = vmax
     for a in prange(n_real):
         tot = np.zeros(N_ACC)
         for c in range(n_chunk):
