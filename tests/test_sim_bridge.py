@@ -1,4 +1,7 @@
-"""The bridge between the two halves: lattice waves in the engine travel at the solver's speed (issue 4, spec §12 item 6)."""
+"""The bridge between the two halves: lattice waves in the engine travel at the solver's speed.
+
+Issue 4 and spec §12 item 6.
+"""
 import numpy as np
 import pytest
 

@@ -1,4 +1,7 @@
-"""Particle engine: lattice equilibrium, conservation, induction sign, guards (spec §4, §5, §8, §12 items 2-4, 7)."""
+"""Particle engine: lattice equilibrium, conservation, induction sign, guards.
+
+Spec §4, §5, §8 and §12 items 2-4 and 7.
+"""
 import math
 
 import numpy as np

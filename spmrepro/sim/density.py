@@ -4,7 +4,8 @@ rho_a = sum_b m_b W_ab(h_a) (self term included), h_a = h_fact (m_a / rho_a)^(1/
 Omega_a = 1 + h_a / (2 rho_a) sum_b m_b dW_ab(h_a)/dh_a   (d = 2).
 Per particle a safeguarded Newton-Raphson on f(h) = m (h_fact/h)^2 - rho(h): every iterate is
 kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or Omega <= 0, is
-replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS. Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
+replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS.
+Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
 """
 from __future__ import annotations
 

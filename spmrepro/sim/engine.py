@@ -24,18 +24,29 @@ from .neighbours import make_ghosts, find_neighbours
 from .state import Box, State
 
 
+XI_FORMS = ("symmetric", "paper")
+
+
 class GuardError(RuntimeError):
     """The run hit an unphysical state; the message names step, time and particle."""
 
 
 @dataclass(frozen=True)
 class Physics:
-    """Everything that defines the equations of a run (the scene's `physics` section)."""
+    """Everything that defines the equations of a run (the scene's `physics` section).
+
+    xi_form: the B_b part of the xi term, sum_b m_b B_b / (Omega_b rho_b^2) . grad W, uses W(h_b)
+    ("symmetric", [NDS] imagforce=6; default) or W(h_a) ("paper", [I15] eq 7 as printed). They agree
+    for constant h (the linear analysis) but not across a shock: with "paper" the xi = 1/2
+    cancellation of magnetic pressure and tension along B fails where h jumps, and the beta = 0.1
+    colliding-flow plateau (spec §11.2) comes out at rho ~ 12 instead of 16 (tests/test_sim_shock.py).
+    """
 
     kernel: Kernel = field(default_factory=lambda: get_kernel("truncated-gaussian"))
     eos: Isothermal | Adiabatic = field(default_factory=Isothermal)
     stress: int = RIEMANN
     xi: float = 1.0
+    xi_form: str = "symmetric"
     h_fact: float = 1.2
     variable_h: bool = True
     second_order: bool = True
@@ -49,6 +60,8 @@ class Physics:
     search_skin: float = 1.05
 
     def __post_init__(self):
+        if self.xi_form not in XI_FORMS:
+            raise InputError(f"physics.xi_form: {self.xi_form!r} is not one of {', '.join(XI_FORMS)}")
         if not 0.0 <= self.xi <= 1.0:
             raise InputError(f"physics.xi: must be in [0, 1], got {self.xi!r}")
         if not self.h_fact > 0:
@@ -165,8 +178,9 @@ class Engine:
         div_B = np.empty(s.n)
         div_v = np.empty(s.n)
         vsig = np.empty(s.n)
-        rates(s.n, tab, grad_ext, partner, nl.start, nl.nbr, ph.kernel.kid, ph.stress, ph.xi, ph.eos.gamma, ph.eos.adiabatic,
-              ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2],
+        rates(s.n, tab, grad_ext, partner, nl.start, nl.nbr, ph.kernel.kid, ph.stress, ph.xi,
+              ph.xi_form == "symmetric", ph.eos.gamma,
+              ph.eos.adiabatic, ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2],
               n_chunk, dv, db, du, div_B, div_v, vsig)
         if ph.gravity is not None:
             dv += ph.gravity.acceleration(s.x, s.t)

@@ -155,18 +155,19 @@ N_ACC = 11
 
 
 @numba.njit(parallel=True, **JIT)
-def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, gamma, adiabatic, cleaning, second_order,
-          alpha_v, alpha_b, alpha_u, n_chunk, dv, db, du, divB, divv, vsig):
+def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, xi_own_h, gamma, adiabatic, cleaning,
+          second_order, alpha_v, alpha_b, alpha_u, n_chunk, dv, db, du, divB, divv, vsig):
     """dv/dt, d(B/rho)/dt, du/dt, div B, div v and the timestep signal speed of the real particles.
 
     Each physical pair is evaluated once and its terms are added to both particles (half-pair
-    scatter into one buffer per chunk of particles; n_chunk = the number of threads). partner[b] for an extended index b is the real
-    particle that receives b's side of the pair: b itself (real), the parent of a periodic image, or -1
-    for a mirror ghost (the wall's reaction is not a particle's: the pair is one-sided, and the
-    mirror partner computes its own). A pair is taken from the side with the smaller real index;
-    periodic images of a particle itself contribute exactly zero (v_ab = 0, Delta B = 0, and the +e and
-    -e images cancel) and are skipped.
+    scatter into one buffer per chunk of particles; n_chunk = the number of threads). partner[b], for
+    an extended index b, is the real particle that receives b's side of the pair: b itself (real), the
+    parent of a periodic image, or -1 for a mirror ghost (the wall's reaction belongs to no particle:
+    the pair is one-sided, and the mirror partner computes its own). A pair is taken from the side
+    with the smaller real index; periodic images of a particle itself contribute exactly zero
+    (v_ab = 0, Delta B = 0, and the +e and -e images cancel) and are skipped.
 
+    xi_own_h: the xi term's B_b part uses grad W(h_b) ([NDS]) instead of grad W(h_a) ([I15] eq 7).
     gamma: adiabatic index used in the reconstructed sound speed (1 for isothermal, P = c^2 rho).
     alpha_v, alpha_b, alpha_u: artificial viscosity/resistivity/conductivity (used by ARTIFICIAL only).
     Cleaning adds -grad(psi)/rho to d(B/rho)/dt in the conjugate form of spec §7.
@@ -328,7 +329,7 @@ def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, gamma, adiaba
                 s = 0.5 * (tab[a, CF] + tab[b, CF]) + abs(vdote)
                 fx += mb * pfx
                 fy += mb * pfy
-                xi_sum += mb * (bae * aa + bbe * fa * afb)
+                xi_sum += mb * (bae * aa + bbe * (ab if xi_own_h else fa * afb))
                 indx += mb * vabx * bae * fa
                 indy += mb * vaby * bae * fa
                 dissx += mb * ddx
@@ -346,7 +347,7 @@ def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, gamma, adiaba
                 if t >= 0:
                     acc[c, t, A_FX] -= ma * pfx
                     acc[c, t, A_FY] -= ma * pfy
-                    acc[c, t, A_XI] -= ma * (bbe * ab + bae * fb * afa)
+                    acc[c, t, A_XI] -= ma * (bbe * ab + bae * (aa if xi_own_h else fb * afa))
                     acc[c, t, A_INDX] += ma * vabx * bbe * fb
                     acc[c, t, A_INDY] += ma * vaby * bbe * fb
                     acc[c, t, A_DISX] -= ma * ddx

@@ -7,7 +7,8 @@ Boundaries are realised by ghost particles appended after the N real ones:
 Corner ghosts are the products of both. Ghosts carry the parent's properties, so the pair loops see a
 plain set of positions and never apply a minimum image.
 
-The neighbour list is compressed-row (built in one pass through a padded buffer): for real particle a, the neighbours are
+The neighbour list is compressed-row (built in one pass through a padded buffer): for real particle a,
+the neighbours are
 nbr[start[a]:start[a+1]], indices into the extended (real + ghost) arrays, chosen with the
 gather-and-scatter criterion r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search
 smoothing length >= h), so every pair sum is symmetric.

@@ -13,6 +13,7 @@ anything is written. Keys (defaults in brackets; B in Gaussian units, converted 
     eos: {kind: isothermal, sound_speed: c} | {kind: adiabatic, gamma: g}   [isothermal, c = 1]
     dissipation: central | artificial | riemann                              [riemann]
     xi: float in [0, 1]                                                      [1.0]
+    xi_form: symmetric | paper  (W(h_b) or W(h_a) in the xi term's B_b part)  [symmetric]
     second_order: bool (riemann reconstruction, spec §6.3)                   [true]
     cleaning: {sigma: float} | false                                         [false]
     gravity: {g0: float, scale: float} | false  (g_x = -g0 tanh(x/scale))    [false]
@@ -49,7 +50,7 @@ from .forces import STRESS_KINDS
 from .state import BOUNDARY_KINDS, Box, State, gauss_to_hl, uniform_state
 
 TOP_KEYS = {"name", "kernel", "h_fact", "variable_h", "box", "particles", "physics", "initial", "run"}
-PHYSICS_KEYS = {"eos", "dissipation", "xi", "second_order", "cleaning", "gravity", "drag", "alpha"}
+PHYSICS_KEYS = {"eos", "dissipation", "xi", "xi_form", "second_order", "cleaning", "gravity", "drag", "alpha"}
 INITIAL_KEYS = {"density", "pressure", "velocity", "magnetic_field", "pressure_disc", "plane_wave"}
 RUN_KEYS = {"t_end", "max_steps", "courant", "force_factor", "checkpoint_every"}
 
@@ -186,6 +187,7 @@ def _physics(cfg, run_cfg) -> Physics:
         eos=_eos(phys),
         stress=STRESS_KINDS[dissipation],
         xi=_number(phys, "xi", "physics.", 1.0, lo=0.0, hi=1.0),
+        xi_form=phys.get("xi_form", "symmetric"),
         h_fact=_number(cfg, "h_fact", "", 1.2, lo=0, lo_open=True),
         variable_h=_flag(cfg, "variable_h", "", True),
         second_order=_flag(phys, "second_order", "physics.", True),
@@ -221,7 +223,8 @@ def _initial_state(cfg, box: Box, physics: Physics) -> State:
         p0 = _number(init, "pressure", "initial.", 1.0, lo=0, lo_open=True)
     else:
         if "pressure" in init:
-            raise InputError("initial.pressure: not used with an isothermal eos (P = c^2 rho); set physics.eos.sound_speed")
+            raise InputError("initial.pressure: not used with an isothermal eos (P = c^2 rho); "
+                             "set physics.eos.sound_speed")
         p0 = physics.eos.sound_speed ** 2 * rho0
     velocity = _vector(init, "velocity", "initial.", (0.0, 0.0))
     field = _optional_section(init, "magnetic_field", {"B", "beta"}, "initial.")
