@@ -108,3 +108,23 @@ def test_malformed_yaml_and_missing_file(tmp_path):
     result = simulate(tmp_path / "missing.yaml", "-o", tmp_path / "out")
     assert result.exit_code == 2 and "file not found" in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_guard_stop_is_one_line_exit_3_and_keeps_last_checkpoint(tmp_path, monkeypatch):
+    from spmrepro.sim.engine import Engine, GuardError
+
+    original = Engine.guard
+
+    def failing_guard(self):
+        original(self)
+        if self.state.step == 6:
+            raise GuardError(f"step 6, t = {self.state.t:.6g}: particle 3: density = -1 is not positive")
+
+    monkeypatch.setattr(Engine, "guard", failing_guard)
+    out = tmp_path / "out"
+    result = simulate(write_scene(tmp_path, SCENE), "-o", out)
+    assert result.exit_code == 3
+    assert result.stderr.count("\n") == 1 and "step 6" in result.stderr and "particle 3" in result.stderr
+    with np.load(out / "checkpoint.npz") as ckpt:
+        assert int(ckpt["step"]) == 4  # the last good checkpoint (every 4 steps), not the bad state
+    assert not (out / "snapshot.npz").exists()

@@ -36,6 +36,12 @@ def test_plateau_density(beta, xi):
 
 
 @pytest.mark.slow
+def test_artificial_dissipation_plateau():
+    # alpha = 1 viscosity spreads the jump more: measured 15.1 for hydro at t = 0.1
+    assert colliding_flow_plateau(None, 0.0, stress="artificial") == pytest.approx(16.0, rel=0.08)
+
+
+@pytest.mark.slow
 def test_paper_xi_form_fails_across_the_shock():
     """With grad W(h_a) in the xi term's B_b part ([I15] eq 7 as printed) the jump is far too small."""
     assert colliding_flow_plateau(0.1, 0.5, xi_form="paper") < 14.0  # measured 12.4
