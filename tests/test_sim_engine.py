@@ -139,7 +139,7 @@ def test_guard_names_step_time_and_particle():
     s = uniform_state(BOX, (8, 8), 1.0, 1.2, u0=1.0)
     eng = Engine(s, BOX, Physics(stress=STRESS_KINDS["central"], eos=Adiabatic(1.4)))
     s.u[17] = -1.0
-    with pytest.raises(GuardError, match=r"step 1, t = .*: particle 17: internal energy"):
+    with pytest.raises(GuardError, match=r"step 1, t = .*: particle 17: internal energy is not positive"):
         eng.step()
 
 

@@ -25,13 +25,13 @@ CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
 
 
 @numba.njit(inline="always")
-def _sums(a, h, x, m, start, nbr, kid, cnorm):
+def _sums(a, h, x, m, count, nbr, kid, cnorm):
     """rho(h) and d rho/dh for particle a at smoothing length h."""
     inv_h = 1.0 / h
     w = m[a] * shape(kid, 0.0)
     dw = m[a] * shape_dh(kid, 0.0, 2)
-    for k in range(start[a], start[a + 1]):
-        b = nbr[k]
+    for k in range(count[a]):
+        b = nbr[a, k]
         dx = x[a, 0] - x[b, 0]
         dy = x[a, 1] - x[b, 1]
         s = math.sqrt(dx * dx + dy * dy) * inv_h
@@ -41,7 +41,7 @@ def _sums(a, h, x, m, start, nbr, kid, cnorm):
 
 
 @numba.njit(parallel=True, **JIT)
-def solve_density(n_real, x, m, h, hs, start, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status):
+def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status):
     """Fill rho, omega and (if variable_h) h for the real particles, in place.
 
     h holds the initial guess on entry; hs is the search length of the neighbour list (h may not exceed
@@ -51,7 +51,7 @@ def solve_density(n_real, x, m, h, hs, start, nbr, kid, cnorm, h_fact, tol, vari
     iterations = np.zeros(n_real, dtype=np.int64)
     for a in prange(n_real):
         if not variable_h:
-            rho[a], _ = _sums(a, h[a], x, m, start, nbr, kid, cnorm)
+            rho[a], _ = _sums(a, h[a], x, m, count, nbr, kid, cnorm)
             omega[a] = 1.0
             status[a] = CONVERGED
             continue
@@ -62,7 +62,7 @@ def solve_density(n_real, x, m, h, hs, start, nbr, kid, cnorm, h_fact, tol, vari
         hi_tried = False
         status[a] = NOT_CONVERGED
         for it in range(MAX_ITERATIONS):
-            r, drdh = _sums(a, ha, x, m, start, nbr, kid, cnorm)
+            r, drdh = _sums(a, ha, x, m, count, nbr, kid, cnorm)
             iterations[a] = it + 1
             f = target / (ha * ha) - r
             if f > 0.0:

@@ -18,17 +18,15 @@ import numpy as np
 from ..errors import InputError
 from ..kernels import Kernel, get_kernel
 from . import density as _density
+from . import guards
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
-from .forces import N_GRAD, RIEMANN, gradients, pack, rates
+from .forces import N_COL, N_GRAD, RIEMANN, gradients, pack, rates
+from .guards import GuardError
 from .neighbours import make_ghosts, find_neighbours
 from .state import Box, State
 
 
 XI_FORMS = ("symmetric", "paper")
-
-
-class GuardError(RuntimeError):
-    """The run hit an unphysical state; the message names step, time and particle."""
 
 
 @dataclass(frozen=True)
@@ -98,21 +96,12 @@ class Engine:
         self.physics = physics
         self.radius = physics.kernel.support
         self.cnorm = physics.kernel.norm(2)
-        self._capacity = 64
+        self._neighbours = None
         box.wrap(state.x)
         self.rates = self.evaluate() if rates is None else rates
         self.dt = self.timestep(self.rates)
 
     # -- one right-hand side -------------------------------------------------------------------------
-    def _extend(self, ghosts, a):
-        """Per-particle array a (N,...) extended to the ghosts (copies of the parents)."""
-        return np.concatenate([a, a[ghosts.parent]])
-
-    def _extend_vector(self, ghosts, a):
-        """Vector array extended to the ghosts, the component normal to a mirror wall reversed."""
-        g = a[ghosts.parent] * np.where(ghosts.flip, -1.0, 1.0)
-        return np.concatenate([a, g])
-
     def _extend_gradients(self, ghosts, grad):
         """Gradient rows (see forces.N_GRAD layout) reflected for mirror ghosts."""
         g = grad[ghosts.parent].copy()
@@ -136,11 +125,10 @@ class Engine:
             ghosts = make_ghosts(s.x, self.box, self.radius * float(hs.max()))
             parent = np.concatenate([np.arange(s.n), ghosts.parent])
             x_ext = np.concatenate([s.x, ghosts.x])
-            nl = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._capacity)
-            self._capacity = nl.capacity
+            nl = self._neighbours = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._neighbours)
             status = np.empty(s.n, dtype=np.int64)
             iterations = _density.solve_density(
-                s.n, x_ext, s.m[parent], s.h, hs, nl.start, nl.nbr, self.physics.kernel.kid, self.cnorm,
+                s.n, x_ext, s.m[parent], s.h, hs, nl.count, nl.nbr, self.physics.kernel.kid, self.cnorm,
                 ph.h_fact, ph.density_tolerance, ph.variable_h, s.rho, s.omega, status)
             if not (status == _density.NEEDS_WIDER_SEARCH).any():
                 break
@@ -160,15 +148,15 @@ class Engine:
         P = ph.eos.pressure(s.rho, s.u)
         cs2 = ph.eos.sound_speed2(s.rho, P)
         cf = np.sqrt(cs2 + (B * B).sum(axis=1) / s.rho)
-        ext = lambda a: self._extend(ghosts, a)  # noqa: E731
-        tab = pack(x_ext, self._extend_vector(ghosts, s.v), ext(B), ext(s.m), ext(s.h), ext(s.rho), ext(s.omega),
-                   ext(P), ext(cs2), ext(cf), ext(s.u), ext(s.psi), self.cnorm)
+        tab = np.empty((x_ext.shape[0], N_COL))
+        pack(x_ext, s.v, B, s.m, s.h, s.rho, s.omega, P, cs2, cf, s.u, s.psi, self.cnorm, ghosts.parent, ghosts.flip,
+             tab)
         partner = np.concatenate([np.arange(s.n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
         n_chunk = numba.get_num_threads()
         second = ph.stress == RIEMANN and ph.second_order
         if second:
             grad = np.empty((s.n, N_GRAD))
-            gradients(s.n, tab, partner, nl.start, nl.nbr, ph.kernel.kid, n_chunk, grad)
+            gradients(s.n, tab, partner, nl.count, nl.nbr, ph.kernel.kid, n_chunk, grad)
             grad_ext = self._extend_gradients(ghosts, grad)
         else:
             grad_ext = np.empty((0, N_GRAD))
@@ -178,7 +166,7 @@ class Engine:
         div_B = np.empty(s.n)
         div_v = np.empty(s.n)
         vsig = np.empty(s.n)
-        rates(s.n, tab, grad_ext, partner, nl.start, nl.nbr, ph.kernel.kid, ph.stress, ph.xi,
+        rates(s.n, tab, grad_ext, partner, nl.count, nl.nbr, ph.kernel.kid, ph.stress, ph.xi,
               ph.xi_form == "symmetric", ph.eos.gamma,
               ph.eos.adiabatic, ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2],
               n_chunk, dv, db, du, div_B, div_v, vsig)
@@ -235,20 +223,7 @@ class Engine:
 
     def guard(self) -> None:
         """Raise GuardError naming step, time and the first bad particle (issue 4, item 6)."""
-        s = self.state
-        positive = [("density", s.rho), ("smoothing length", s.h)]
-        if self.physics.eos.adiabatic:
-            positive.append(("internal energy", s.u))
-        for name, a in positive:
-            bad = ~(a > 0)
-            if bad.any():
-                i = int(np.flatnonzero(bad)[0])
-                raise GuardError(f"step {s.step}, t = {s.t:.6g}: particle {i}: {name} = {a[i]:.6g} is not positive")
-        for name, a in [("B/rho", s.b), ("psi", s.psi), ("x", s.x), ("v", s.v)]:
-            finite = np.isfinite(a) if a.ndim == 1 else np.isfinite(a).all(axis=1)
-            if not finite.all():
-                i = int(np.flatnonzero(~finite)[0])
-                raise GuardError(f"step {s.step}, t = {s.t:.6g}: particle {i}: {name} is not finite ({a[i]})")
+        guards.check(self.state, self.physics.eos.adiabatic)
 
     # -- diagnostics (spec §11.7) ---------------------------------------------------------------------
     def diagnostics(self) -> dict[str, float]:

@@ -45,30 +45,49 @@ N_GRAD = 8
 N_COL = 19
 
 
-def pack(x, v, B, m, h, rho, omega, P, cs2, cf, u, psi, cnorm):
-    """The pair-loop table (N, N_COL): KFAC = C_2 / h^3 (so F = KFAC f'(r/h)), A_FAC = 1/(Omega rho^2)."""
-    tab = np.empty((m.size, N_COL))
-    tab[:, X:Y + 1] = x
-    tab[:, VX:VY + 1] = v
-    tab[:, BX:BY + 1] = B
-    tab[:, MASS] = m
-    tab[:, INV_H] = 1.0 / h
-    tab[:, KFAC] = cnorm / h ** 3
-    tab[:, RHO] = rho
-    tab[:, SQRT_RHO] = np.sqrt(rho)
-    tab[:, INV_OMEGA] = 1.0 / omega
-    tab[:, A_FAC] = 1.0 / (omega * rho * rho)
-    tab[:, PRESS] = P
-    tab[:, CS2] = cs2
-    tab[:, CF] = cf
-    tab[:, U] = u
-    tab[:, PSI] = psi
-    tab[:, VOL] = m / rho
-    return tab
+@numba.njit(parallel=True, **JIT)
+def pack(x_ext, v, B, m, h, rho, omega, P, cs2, cf, u, psi, cnorm, parent, flip, tab):
+    """Fill the pair-loop table tab (N_ext, N_COL) from the real particles' arrays.
+
+    Rows past the N real ones are ghosts: the parent's row, with the ghost's position and the velocity
+    component normal to a mirror wall reversed. KFAC = C_2 / h^3 (so F = KFAC f'(r/h)),
+    A_FAC = 1/(Omega rho^2).
+    """
+    n = m.size
+    for i in prange(x_ext.shape[0]):
+        a = np.int64(i)
+        if i >= n:
+            a = np.int64(parent[i - n])
+        sx = 1.0
+        sy = 1.0
+        if i >= n:
+            if flip[i - n, 0]:
+                sx = -1.0
+            if flip[i - n, 1]:
+                sy = -1.0
+        tab[i, X] = x_ext[i, 0]
+        tab[i, Y] = x_ext[i, 1]
+        tab[i, VX] = sx * v[a, 0]
+        tab[i, VY] = sy * v[a, 1]
+        tab[i, BX] = B[a, 0]
+        tab[i, BY] = B[a, 1]
+        tab[i, MASS] = m[a]
+        tab[i, INV_H] = 1.0 / h[a]
+        tab[i, KFAC] = cnorm / (h[a] * h[a] * h[a])
+        tab[i, RHO] = rho[a]
+        tab[i, SQRT_RHO] = math.sqrt(rho[a])
+        tab[i, INV_OMEGA] = 1.0 / omega[a]
+        tab[i, A_FAC] = 1.0 / (omega[a] * rho[a] * rho[a])
+        tab[i, PRESS] = P[a]
+        tab[i, CS2] = cs2[a]
+        tab[i, CF] = cf[a]
+        tab[i, U] = u[a]
+        tab[i, PSI] = psi[a]
+        tab[i, VOL] = m[a] / rho[a]
 
 
 @numba.njit(parallel=True, **JIT)
-def gradients(n_real, tab, partner, start, nbr, kid, n_chunk, grad):
+def gradients(n_real, tab, partner, count, nbr, kid, n_chunk, grad):
     """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
 
     Half-pair scatter as in `rates`: b's side of the pair is m_a/rho_a (q_b - q_a) e F_b.
@@ -78,8 +97,8 @@ def gradients(n_real, tab, partner, start, nbr, kid, n_chunk, grad):
         for a in range(c * n_real // n_chunk, (c + 1) * n_real // n_chunk):
             inv_ha = tab[a, INV_H]
             vol_a = tab[a, VOL]
-            for k in range(start[a], start[a + 1]):
-                b = nbr[k]
+            for k in range(count[a]):
+                b = nbr[a, k]
                 t = partner[b]
                 if 0 <= t <= a:
                     continue
@@ -155,7 +174,7 @@ N_ACC = 11
 
 
 @numba.njit(parallel=True, **JIT)
-def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, xi_own_h, gamma, adiabatic, cleaning,
+def rates(n_real, tab, grad, partner, count, nbr, kid, stress, xi, xi_own_h, gamma, adiabatic, cleaning,
           second_order, alpha_v, alpha_b, alpha_u, n_chunk, dv, db, du, divB, divv, vsig):
     """dv/dt, d(B/rho)/dt, du/dt, div B, div v and the timestep signal speed of the real particles.
 
@@ -198,8 +217,8 @@ def rates(n_real, tab, grad, partner, start, nbr, kid, stress, xi, xi_own_h, gam
             div_v = 0.0
             heat = 0.0
             vmax = tab[a, CF]
-            for k in range(start[a], start[a + 1]):
-                b = nbr[k]
+            for k in range(count[a]):
+                b = nbr[a, k]
                 t = partner[b]
                 if 0 <= t <= a:
                     continue

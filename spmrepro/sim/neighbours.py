@@ -7,9 +7,8 @@ Boundaries are realised by ghost particles appended after the N real ones:
 Corner ghosts are the products of both. Ghosts carry the parent's properties, so the pair loops see a
 plain set of positions and never apply a minimum image.
 
-The neighbour list is compressed-row (built in one pass through a padded buffer): for real particle a,
-the neighbours are
-nbr[start[a]:start[a+1]], indices into the extended (real + ghost) arrays, chosen with the
+The neighbour list has one padded row per real particle a: nbr[a, :count[a]] are indices into the
+extended (real + ghost) arrays, chosen with the
 gather-and-scatter criterion r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search
 smoothing length >= h), so every pair sum is symmetric.
 """
@@ -69,6 +68,8 @@ def _ghosts(x, lo, hi, kinds, width, count_only, parent, gx, flip):
     fy = np.empty(maxk, dtype=np.int8)
     g = 0
     for a in range(n):
+        if lo[0] + width <= x[a, 0] < hi[0] - width and lo[1] + width <= x[a, 1] < hi[1] - width:
+            continue  # deep inside: no image reaches the box
         kx = _axis_images(x[a, 0], lo[0], hi[0], kinds[0], width, cx, fx)
         ky = _axis_images(x[a, 1], lo[1], hi[1], kinds[1], width, cy, fy)
         for i in range(kx):
@@ -158,34 +159,24 @@ def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, cap, buf, cou
         counts[a] = c
 
 
-@numba.njit(parallel=True, **JIT)
-def _compact(buf, counts, nbr_start, nbr):
-    for a in prange(counts.size):
-        k = nbr_start[a]
-        for c in range(counts[a]):
-            nbr[k + c] = buf[a, c]
-
-
 @dataclass
 class NeighbourList:
-    """Compressed-row neighbour list of the real particles over the extended arrays."""
+    """Neighbours of the real particles over the extended arrays: nbr[a, :count[a]] (padded rows)."""
 
-    start: np.ndarray
+    count: np.ndarray
     nbr: np.ndarray
-    capacity: int = 64
 
     @property
     def mean_count(self) -> float:
-        n = self.start.size - 1
-        return float(self.nbr.size) / max(n, 1)
+        return float(self.count.mean()) if self.count.size else 0.0
 
 
 def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float,
-                    capacity: int = 64) -> NeighbourList:
+                    previous: NeighbourList | None = None) -> NeighbourList:
     """All b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles.
 
-    `capacity`: per-particle buffer width of the single-pass scan (pass the previous list's
-    `capacity`); a wider one is allocated and the scan repeated if some particle has more.
+    One pass into padded rows; `previous` (the last list) lends its buffer and row width, so a
+    step neither allocates nor page-faults a new list; a row overflow widens the buffer and rescans.
     """
     lo = x_ext.min(axis=0)
     span = x_ext.max(axis=0) - lo
@@ -193,17 +184,13 @@ def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: 
     ncx = max(1, int(span[0] / cell))
     ncy = max(1, int(span[1] / cell))
     start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
-    counts = np.empty(n_real, dtype=np.int64)
-    cap = capacity
+    if previous is not None and previous.nbr.shape[0] == n_real:
+        counts, buf = previous.count, previous.nbr
+    else:
+        counts, buf = np.empty(n_real, dtype=np.int64), np.empty((n_real, 64), dtype=np.int32)
     while True:
-        buf = np.empty((n_real, cap), dtype=np.int64)
-        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, cap, buf, counts)
+        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, buf.shape[1], buf, counts)
         most = int(counts.max()) if n_real else 0
-        if most <= cap:
-            break
-        cap = most + 8
-    nbr_start = np.zeros(n_real + 1, dtype=np.int64)
-    np.cumsum(counts, out=nbr_start[1:])
-    nbr = np.empty(int(nbr_start[-1]), dtype=np.int64)
-    _compact(buf, counts, nbr_start, nbr)
-    return NeighbourList(nbr_start, nbr, max(most + 8, 16))
+        if most <= buf.shape[1]:
+            return NeighbourList(counts, buf)
+        buf = np.empty((n_real, most + 8), dtype=np.int32)
