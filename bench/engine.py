@@ -7,7 +7,7 @@ updates/s = particles x steps / wall seconds of the step loop (engine set-up and
 excluded); the median of REPEATS runs per (resolution, threads). Compile time is measured separately in
 a fresh process with an empty numba cache (NUMBA_CACHE_DIR pointed at a temporary directory).
 
-Usage: python bench/engine.py [--sizes 64 128 256] [--threads 1 2] [--repeats 3] [--updates 4e5]
+Usage: python bench/engine.py [--sizes 64 128 256] [--threads 1 2] [--repeats 3] [--updates 1e6]
 Prints a table and writes bench/results/engine.json.
 """
 from __future__ import annotations
@@ -68,7 +68,7 @@ def main(argv=None):
     parser.add_argument("--sizes", type=int, nargs="+", default=[64, 128, 256])
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--updates", type=float, default=4e5, help="particle-updates per timed run")
+    parser.add_argument("--updates", type=float, default=1e6, help="particle-updates per timed run")
     parser.add_argument("--output", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
 

@@ -1,9 +1,9 @@
 """The pair loops: gradients for reconstruction, and every rate of change (spec §5, §6, §7).
 
-`gradients` gathers over neighbours, parallel over particles. `rates` evaluates each pair once and
-scatters its antisymmetric force to both particles (one buffer per thread chunk, so no writes race),
-which halves the pair work and conserves total momentum to round-off for xi = 0. Magnetic fields
-are HL units (no 4 pi).
+Both loops evaluate each pair once and scatter its terms to both particles (one buffer per thread
+chunk, so no writes race), which halves the pair work and makes the force exactly antisymmetric:
+total momentum is conserved to round-off for xi = 0. They read one packed row per particle
+(`pack`). Magnetic fields are HL units (no 4 pi).
 
 Notation (spec §3, §5.3, §6.6): e = (x_a - x_b)/r, F_a = dW/dr(r, h_a) <= 0,
 A_a = F_a / (Omega_a rho_a^2), g_ab = A_a + A_b, Fbar = (F_a/Omega_a + F_b/Omega_b)/2,
