@@ -106,7 +106,7 @@ def test_adiabatic_energy_drift_is_second_order_in_dt(stress):
     d2 = energy_drift(stress, 0.001, t_end)
     # leapfrog: error ~ dt^2, so halving dt divides the drift by ~4; allow 3 to 5.5
     assert 3.0 < d1 / d2 < 5.5, (d1, d2)
-    assert d1 < 1e-7  # and the drift itself is small (measured 6e-9 to 2.3e-8)
+    assert d1 < 1e-7  # and the drift itself is small (measured 5.5e-9 to 2.9e-8)
 
 
 def test_induction_sign_linear_shear():
@@ -120,8 +120,9 @@ def test_induction_sign_linear_shear():
         eng.step(min(eng.dt, t_end - s.t))
     inner = np.abs(s.x[:, 1]) < 0.25
     expected = k * by * t_end
-    # kernel sums reproduce a linear field on a lattice to O(tail 1e-4); the Lorentz force changes v by O(t^2)
-    assert s.B[inner, 0] == pytest.approx(np.full(inner.sum(), expected), rel=1e-2)
+    # kernel sums reproduce a linear field on a lattice to the truncated-Gaussian tail (measured
+    # ratio 0.99997); the Lorentz force changes v only at O(t^2)
+    assert s.B[inner, 0] == pytest.approx(np.full(inner.sum(), expected), rel=1e-4)
 
 
 def test_walls_keep_a_uniform_state_at_rest():
