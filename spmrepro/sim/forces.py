@@ -302,9 +302,9 @@ def rates(n_real, tab, grad, partner, count, nbr, kid, stress, xi, xi_own_h, gam
                     v_r = vpar_a
                     v_l = vpar_b
                     if second_order:
-                        cpa = math.sqrt(tab[a, CS2] + bperp_a * bperp_a / rhoa)
-                        cpb = math.sqrt(tab[b, CS2] + bperp_b * bperp_b / rhob)
-                        if C_SHOCK * (-vdote) <= min(cpa, cpb):
+                        shock = vdote < 0.0 and (C_SHOCK * vdote) ** 2 > min(
+                            tab[a, CS2] + bperp_a * bperp_a / rhoa, tab[b, CS2] + bperp_b * bperp_b / rhob)
+                        if not shock:
                             rho_r = rhoa - _half_jump(rhoa, rhob, r * (grad[a, 0] * ex + grad[a, 1] * ey))
                             rho_l = rhob + _half_jump(rhoa, rhob, r * (grad[b, 0] * ex + grad[b, 1] * ey))
                             p_r = pa - _half_jump(pa, pb, r * (grad[a, 2] * ex + grad[a, 3] * ey))
