@@ -128,3 +128,17 @@ def test_guard_stop_is_one_line_exit_3_and_keeps_last_checkpoint(tmp_path, monke
     with np.load(out / "checkpoint.npz") as ckpt:
         assert int(ckpt["step"]) == 4  # the last good checkpoint (every 4 steps), not the bad state
     assert not (out / "snapshot.npz").exists()
+
+
+def test_scene_plane_wave_and_beta_field():
+    from spmrepro.sim.scene import build_scene
+    from spmrepro.sim.state import hl_to_gauss
+
+    cfg = dict(SCENE, physics={"eos": {"kind": "isothermal"}, "dissipation": "central"},
+               initial={"magnetic_field": {"beta": 0.1}, "plane_wave": {"amplitude": 1e-3, "wavevector": [1, 0]}})
+    scene = build_scene(cfg)
+    s = scene.state
+    np.testing.assert_allclose(s.v[:, 0], 1e-3 * np.sin(2 * np.pi * s.x[:, 0]), rtol=0, atol=1e-15)
+    assert np.all(s.v[:, 1] == 0)
+    # beta = 8 pi P / B^2 (Gaussian) with P = c^2 rho = 1: B = sqrt(80 pi) = 15.853 (spec §1)
+    assert hl_to_gauss(s.b[0, 0] * 1.0) == pytest.approx(np.sqrt(80 * np.pi), rel=1e-12)

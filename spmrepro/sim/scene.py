@@ -25,7 +25,7 @@ anything is written. Keys (defaults in brackets; B in Gaussian units, converted 
     velocity: [vx, vy]                        [0, 0]
     magnetic_field: {B: [Bx, By]} | {beta: float > 0}  (beta: B along x, 8 pi P / B^2)   [B = 0]
     pressure_disc: {radius: r, pressure: P, centre: [x, y]}   (adiabatic blast)        [none]
-    plane_wave: {amplitude: A, wavevector: [kx, ky]}  (dv = A sin(k.x) k/|k|, k in units of 2 pi / box)  [none]
+    plane_wave: {amplitude: A, wavevector: [nx, ny]}  (dv = A sin(k.x) k/|k|, k = 2 pi n / box length)  [none]
   run:
     t_end: float > 0                          (required)
     max_steps: int > 0                        [1000000]
