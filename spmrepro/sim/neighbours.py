@@ -24,6 +24,7 @@ from numba import prange
 from .state import PERIODIC, Box
 
 JIT = dict(cache=True, error_model="numpy")
+MAX_CELL_SPAN = 4  # cells are at least 1/4 of the largest interaction radius
 
 
 @numba.njit(**JIT)
@@ -134,28 +135,61 @@ def _cell_sort(x, lo, cell, ncx, ncy):
     return start, order
 
 
+@numba.njit(**JIT)
+def _cell_hmax(hs, order, start):
+    """Largest search length in each cell."""
+    out = np.zeros(start.size - 1)
+    for cc in range(start.size - 1):
+        for p in range(start[cc], start[cc + 1]):
+            out[cc] = max(out[cc], hs[order[p]])
+    return out
+
+
+@numba.njit(inline="always")
+def _gap(xa, c, lo, cell, nc):
+    """Distance from coordinate xa to cell c along one axis (the last cell is open-ended)."""
+    left = lo + c * cell
+    if xa < left:
+        return left - xa
+    if c < nc - 1 and xa > left + cell:
+        return xa - left - cell
+    return 0.0
+
+
 @numba.njit(parallel=True, **JIT)
-def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, cap, buf, counts):
-    """One pass over the 3x3 cells around each real particle; the first `cap` hits go to buf[a]."""
+def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, cap, buf, counts):
+    """Scan the cells a pair could reach from each real particle; the first `cap` hits go to buf[a].
+
+    A cell is visited only if it lies within radius * max(hs_a, largest hs in the cell) of a, so
+    cells may be smaller than the largest interaction radius (compressed regions stay cheap).
+    """
     xs = x[order]
     hss = hs[order]
+    hs_max = hmax.max()
     for a in prange(n_real):
         xa = x[a, 0]
         ya = x[a, 1]
         hsa = hs[a]
         ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
         iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
+        span = int(math.ceil(radius * max(hsa, hs_max) / cell))
         c = 0
-        for jx in range(max(ix - 1, 0), min(ix + 2, ncx)):
-            cc0 = jx * ncy
-            for p in range(start[cc0 + max(iy - 1, 0)], start[cc0 + min(iy + 2, ncy)]):
-                dx = xa - xs[p, 0]
-                dy = ya - xs[p, 1]
-                reach = radius * max(hsa, hss[p])
-                if dx * dx + dy * dy < reach * reach and order[p] != a:
-                    if c < cap:
-                        buf[a, c] = order[p]
-                    c += 1
+        for jx in range(max(ix - span, 0), min(ix + span + 1, ncx)):
+            gx = _gap(xa, jx, lo[0], cell, ncx)
+            for jy in range(max(iy - span, 0), min(iy + span + 1, ncy)):
+                cc = jx * ncy + jy
+                reach = radius * max(hsa, hmax[cc])
+                gy = _gap(ya, jy, lo[1], cell, ncy)
+                if gx * gx + gy * gy >= reach * reach:
+                    continue
+                for p in range(start[cc], start[cc + 1]):
+                    dx = xa - xs[p, 0]
+                    dy = ya - xs[p, 1]
+                    reach = radius * max(hsa, hss[p])
+                    if dx * dx + dy * dy < reach * reach and order[p] != a:
+                        if c < cap:
+                            buf[a, c] = order[p]
+                        c += 1
         counts[a] = c
 
 
@@ -180,16 +214,17 @@ def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: 
     """
     lo = x_ext.min(axis=0)
     span = x_ext.max(axis=0) - lo
-    cell = radius * float(hs_ext.max())
+    cell = radius * max(float(hs_ext.min()), float(hs_ext.max()) / MAX_CELL_SPAN)
     ncx = max(1, int(span[0] / cell))
     ncy = max(1, int(span[1] / cell))
     start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
+    hmax = _cell_hmax(hs_ext, order, start)
     if previous is not None and previous.nbr.shape[0] == n_real:
         counts, buf = previous.count, previous.nbr
     else:
         counts, buf = np.empty(n_real, dtype=np.int64), np.empty((n_real, 64), dtype=np.int32)
     while True:
-        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, buf.shape[1], buf, counts)
+        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, hmax, buf.shape[1], buf, counts)
         most = int(counts.max()) if n_real else 0
         if most <= buf.shape[1]:
             return NeighbourList(counts, buf)
