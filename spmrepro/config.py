@@ -28,11 +28,11 @@ def load_schema() -> dict:
         return yaml.safe_load(fh)
 
 
-def read_yaml(path) -> dict:
-    """Parse one YAML file into a dict; a missing or malformed file is an InputError naming it."""
+def read_yaml(path, what: str = "config") -> dict:
+    """Parse one YAML file into a dict; a missing or malformed file is an InputError naming `what` and the file."""
     path = Path(path)
     if not path.is_file():
-        raise InputError(f"config: file not found: {path}")
+        raise InputError(f"{what}: file not found: {path}")
     try:
         with open(path) as fh:
             data = yaml.safe_load(fh)
@@ -40,11 +40,11 @@ def read_yaml(path) -> dict:
         mark = getattr(err, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
         problem = getattr(err, "problem", None) or str(err).splitlines()[0]
-        raise InputError(f"config: {path}: malformed YAML{where}: {problem}") from None
+        raise InputError(f"{what}: {path}: malformed YAML{where}: {problem}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise InputError(f"config: {path}: top level must be a mapping, got {type(data).__name__}")
+        raise InputError(f"{what}: {path}: top level must be a mapping, got {type(data).__name__}")
     return data
 
 

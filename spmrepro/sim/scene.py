@@ -40,8 +40,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
+from ..config import read_yaml
 from ..errors import InputError
 from ..kernels import get_kernel
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
@@ -74,19 +74,8 @@ class Scene:
 
 def read_scene_yaml(path) -> dict:
     """Parse a scene file; missing or malformed files are one-line InputErrors."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"scene: file not found: {path}")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
-        raise InputError(f"scene: {path}: malformed YAML{where}: {problem}") from None
-    if not isinstance(data, dict):
-        raise InputError(f"scene: {path}: top level must be a mapping, got {type(data).__name__}")
-    data.setdefault("name", path.stem)
+    data = read_yaml(path, what="scene")
+    data.setdefault("name", Path(path).stem)
     return data
 
 
