@@ -6,6 +6,10 @@ Per particle a safeguarded Newton-Raphson on f(h) = m (h_fact/h)^2 - rho(h): eve
 kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or Omega <= 0, is
 replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS.
 Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
+
+The sums also leave the kernel slope f'(r_ab/h_a) of every neighbour at the final h_a in `d1`
+(the row layout of the neighbour list), so the gradient and force loops reuse it instead of
+re-evaluating the kernel (for the Gaussians: an exp per pair side).
 """
 from __future__ import annotations
 
@@ -15,7 +19,7 @@ import numba
 import numpy as np
 from numba import prange
 
-from ..kernels import shape, shape_dh
+from ..kernels import shape, shape_d1, shape_dh
 
 JIT = dict(cache=True, error_model="numpy")
 MAX_ITERATIONS = 60
@@ -25,8 +29,8 @@ CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
 
 
 @numba.njit(inline="always")
-def _sums(a, h, x, m, count, nbr, kid, cnorm):
-    """rho(h) and d rho/dh for particle a at smoothing length h."""
+def _sums(a, h, x, m, count, nbr, kid, cnorm, d1):
+    """rho(h) and d rho/dh for particle a at smoothing length h; d1[a, k] = f'(r_ab / h)."""
     inv_h = 1.0 / h
     w = m[a] * shape(kid, 0.0)
     dw = m[a] * shape_dh(kid, 0.0, 2)
@@ -37,21 +41,23 @@ def _sums(a, h, x, m, count, nbr, kid, cnorm):
         s = math.sqrt(dx * dx + dy * dy) * inv_h
         w += m[b] * shape(kid, s)
         dw += m[b] * shape_dh(kid, s, 2)
+        d1[a, k] = shape_d1(kid, s)
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
 
 @numba.njit(parallel=True, **JIT)
-def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status):
+def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status, d1):
     """Fill rho, omega and (if variable_h) h for the real particles, in place.
 
     h holds the initial guess on entry; hs is the search length of the neighbour list (h may not exceed
     it: status NEEDS_WIDER_SEARCH asks the caller to rebuild the list). status[a] = CONVERGED,
-    NEEDS_WIDER_SEARCH or NOT_CONVERGED; returns the largest iteration count.
+    NEEDS_WIDER_SEARCH or NOT_CONVERGED; returns the largest iteration count. d1 (shaped like nbr):
+    the kernel slopes at the returned h (see the module docstring).
     """
     iterations = np.zeros(n_real, dtype=np.int64)
     for a in prange(n_real):
         if not variable_h:
-            rho[a], _ = _sums(a, h[a], x, m, count, nbr, kid, cnorm)
+            rho[a], _ = _sums(a, h[a], x, m, count, nbr, kid, cnorm, d1)
             omega[a] = 1.0
             status[a] = CONVERGED
             continue
@@ -62,7 +68,7 @@ def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, vari
         hi_tried = False
         status[a] = NOT_CONVERGED
         for it in range(MAX_ITERATIONS):
-            r, drdh = _sums(a, ha, x, m, count, nbr, kid, cnorm)
+            r, drdh = _sums(a, ha, x, m, count, nbr, kid, cnorm, d1)
             iterations[a] = it + 1
             f = target / (ha * ha) - r
             if f > 0.0:

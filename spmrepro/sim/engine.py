@@ -97,6 +97,7 @@ class Engine:
         self.radius = physics.kernel.support
         self.cnorm = physics.kernel.norm(2)
         self._neighbours = None
+        self._d1 = None  # kernel slopes f'(r_ab/h_a) in neighbour-row layout, from the density solve
         box.wrap(state.x)
         self.rates = self.evaluate() if rates is None else rates
         self.dt = self.timestep(self.rates)
@@ -127,9 +128,11 @@ class Engine:
             x_ext = np.concatenate([s.x, ghosts.x])
             nl = self._neighbours = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._neighbours)
             status = np.empty(s.n, dtype=np.int64)
+            if self._d1 is None or self._d1.shape != nl.nbr.shape:
+                self._d1 = np.empty(nl.nbr.shape)
             iterations = _density.solve_density(
                 s.n, x_ext, s.m[parent], s.h, hs, nl.count, nl.nbr, self.physics.kernel.kid, self.cnorm,
-                ph.h_fact, ph.density_tolerance, ph.variable_h, s.rho, s.omega, status)
+                ph.h_fact, ph.density_tolerance, ph.variable_h, s.rho, s.omega, status, self._d1)
             if not (status == _density.NEEDS_WIDER_SEARCH).any():
                 break
             hs = np.maximum(hs, s.h * ph.search_skin)
@@ -156,7 +159,7 @@ class Engine:
         second = ph.stress == RIEMANN and ph.second_order
         if second:
             grad = np.empty((s.n, N_GRAD))
-            gradients(s.n, tab, partner, nl.count, nl.nbr, ph.kernel.kid, n_chunk, grad)
+            gradients(s.n, tab, nl.count, nl.nbr, self._d1, grad)
             grad_ext = self._extend_gradients(ghosts, grad)
         else:
             grad_ext = np.empty((0, N_GRAD))
@@ -166,7 +169,7 @@ class Engine:
         div_B = np.empty(s.n)
         div_v = np.empty(s.n)
         vsig = np.empty(s.n)
-        rates(s.n, tab, grad_ext, partner, nl.count, nl.nbr, ph.kernel.kid, ph.stress, ph.xi,
+        rates(s.n, tab, grad_ext, partner, nl.count, nl.nbr, self._d1, ph.kernel.kid, ph.stress, ph.xi,
               ph.xi_form == "symmetric", ph.eos.gamma,
               ph.eos.adiabatic, ph.cleaning is not None, second, ph.alpha[0], ph.alpha[1], ph.alpha[2],
               n_chunk, dv, db, du, div_B, div_v, vsig)

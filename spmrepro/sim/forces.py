@@ -87,59 +87,60 @@ def pack(x_ext, v, B, m, h, rho, omega, P, cs2, cf, u, psi, cnorm, parent, flip,
 
 
 @numba.njit(parallel=True, **JIT)
-def gradients(n_real, tab, partner, count, nbr, kid, n_chunk, grad):
+def gradients(n_real, tab, count, nbr, d1, grad):
     """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
 
-    Half-pair scatter as in `rates`: b's side of the pair is m_a/rho_a (q_b - q_a) e F_b.
+    A gather over each particle's full neighbour row: the sum is not antisymmetric (it uses h_a only),
+    so there is nothing to share between a and b, and each pair costs one kernel evaluation per side
+    either way; gathering needs no per-thread buffers, scatter or reduction and balances across threads
+    like any per-particle loop. d1: the kernel slopes f'(r_ab/h_a) left by the density solve.
     """
-    acc = np.zeros((n_chunk, n_real, N_GRAD))
-    for c in prange(n_chunk):
-        for a in range(c * n_real // n_chunk, (c + 1) * n_real // n_chunk):
-            inv_ha = tab[a, INV_H]
-            vol_a = tab[a, VOL]
-            for k in range(count[a]):
-                b = nbr[a, k]
-                t = partner[b]
-                if 0 <= t <= a:
-                    continue
-                dx = tab[a, X] - tab[b, X]
-                dy = tab[a, Y] - tab[b, Y]
-                r = math.sqrt(dx * dx + dy * dy)
-                if r == 0.0:
-                    continue
-                fa = tab[a, KFAC] * shape_d1(kid, r * inv_ha)
-                fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
-                ex = dx / r
-                ey = dy / r
-                d0 = tab[b, RHO] - tab[a, RHO]
-                d1 = tab[b, PRESS] - tab[a, PRESS]
-                d2 = tab[b, VX] - tab[a, VX]
-                d3 = tab[b, VY] - tab[a, VY]
-                w = tab[b, VOL] * fa
-                acc[c, a, 0] += d0 * w * ex
-                acc[c, a, 1] += d0 * w * ey
-                acc[c, a, 2] += d1 * w * ex
-                acc[c, a, 3] += d1 * w * ey
-                acc[c, a, 4] += d2 * w * ex
-                acc[c, a, 5] += d2 * w * ey
-                acc[c, a, 6] += d3 * w * ex
-                acc[c, a, 7] += d3 * w * ey
-                if t >= 0:
-                    w = vol_a * fb
-                    acc[c, t, 0] += d0 * w * ex
-                    acc[c, t, 1] += d0 * w * ey
-                    acc[c, t, 2] += d1 * w * ex
-                    acc[c, t, 3] += d1 * w * ey
-                    acc[c, t, 4] += d2 * w * ex
-                    acc[c, t, 5] += d2 * w * ey
-                    acc[c, t, 6] += d3 * w * ex
-                    acc[c, t, 7] += d3 * w * ey
     for a in prange(n_real):
-        for i in range(N_GRAD):
-            total = 0.0
-            for c in range(n_chunk):
-                total += acc[c, a, i]
-            grad[a, i] = total
+        kfa = tab[a, KFAC]
+        xa = tab[a, X]
+        ya = tab[a, Y]
+        rhoa = tab[a, RHO]
+        pa = tab[a, PRESS]
+        vax = tab[a, VX]
+        vay = tab[a, VY]
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        g3 = 0.0
+        g4 = 0.0
+        g5 = 0.0
+        g6 = 0.0
+        g7 = 0.0
+        for k in range(count[a]):
+            b = nbr[a, k]
+            dx = xa - tab[b, X]
+            dy = ya - tab[b, Y]
+            r = math.sqrt(dx * dx + dy * dy)
+            if r == 0.0:
+                continue
+            w = tab[b, VOL] * kfa * d1[a, k] / r
+            wx = w * dx
+            wy = w * dy
+            drho = tab[b, RHO] - rhoa
+            dp = tab[b, PRESS] - pa
+            dvx = tab[b, VX] - vax
+            dvy = tab[b, VY] - vay
+            g0 += drho * wx
+            g1 += drho * wy
+            g2 += dp * wx
+            g3 += dp * wy
+            g4 += dvx * wx
+            g5 += dvx * wy
+            g6 += dvy * wx
+            g7 += dvy * wy
+        grad[a, 0] = g0
+        grad[a, 1] = g1
+        grad[a, 2] = g2
+        grad[a, 3] = g3
+        grad[a, 4] = g4
+        grad[a, 5] = g5
+        grad[a, 6] = g6
+        grad[a, 7] = g7
 
 
 @numba.njit(inline="always")
@@ -174,7 +175,7 @@ N_ACC = 11
 
 
 @numba.njit(parallel=True, **JIT)
-def rates(n_real, tab, grad, partner, count, nbr, kid, stress, xi, xi_own_h, gamma, adiabatic, cleaning,
+def rates(n_real, tab, grad, partner, count, nbr, d1, kid, stress, xi, xi_own_h, gamma, adiabatic, cleaning,
           second_order, alpha_v, alpha_b, alpha_u, n_chunk, dv, db, du, divB, divv, vsig):
     """dv/dt, d(B/rho)/dt, du/dt, div B, div v and the timestep signal speed of the real particles.
 
@@ -190,11 +191,11 @@ def rates(n_real, tab, grad, partner, count, nbr, kid, stress, xi, xi_own_h, gam
     gamma: adiabatic index used in the reconstructed sound speed (1 for isothermal, P = c^2 rho).
     alpha_v, alpha_b, alpha_u: artificial viscosity/resistivity/conductivity (used by ARTIFICIAL only).
     Cleaning adds -grad(psi)/rho to d(B/rho)/dt in the conjugate form of spec §7.
+    d1[a, k]: f'(r_ab/h_a) left by the density solve (only b's side is evaluated here).
     """
     acc = np.zeros((n_chunk, n_real, N_ACC))
     for c in prange(n_chunk):
         for a in range(c * n_real // n_chunk, (c + 1) * n_real // n_chunk):
-            inv_ha = tab[a, INV_H]
             kfa = tab[a, KFAC]
             rhoa = tab[a, RHO]
             ioma = tab[a, INV_OMEGA]
@@ -225,7 +226,7 @@ def rates(n_real, tab, grad, partner, count, nbr, kid, stress, xi, xi_own_h, gam
                 dx = tab[a, X] - tab[b, X]
                 dy = tab[a, Y] - tab[b, Y]
                 r = math.sqrt(dx * dx + dy * dy)
-                fa = kfa * shape_d1(kid, r * inv_ha)
+                fa = kfa * d1[a, k]  # f'(r/h_a) from the density solve
                 fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
                 if (fa == 0.0 and fb == 0.0) or r == 0.0:
                     continue
@@ -392,8 +393,8 @@ def rates(n_real, tab, grad, partner, count, nbr, kid, stress, xi, xi_own_h, gam
             if vmax > acc[c, a, A_VSIG]:
                 acc[c, a, A_VSIG] = vmax
     for a in prange(n_real):
-        tot = np.zeros(N_ACC)
-        for c in range(n_chunk):
+        tot = acc[0, a]  # the chunks' sums are reduced into chunk 0's row (no allocation per particle)
+        for c in range(1, n_chunk):
             for i in range(N_ACC - 1):
                 tot[i] += acc[c, a, i]
             tot[A_VSIG] = max(tot[A_VSIG], acc[c, a, A_VSIG])
