@@ -22,6 +22,10 @@ from numba import prange
 from ..kernels import shape, shape_d1, shape_dh
 
 JIT = dict(cache=True, error_model="numpy")
+# Pair loops (here and in forces.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
+# at round-off only and the loops run ~8% faster. No nnan/ninf/reassoc: NaNs and infs propagate as
+# IEEE says, so the guards (guards.py) still see them.
+PAIR_JIT = dict(JIT, parallel=True, fastmath={"contract", "arcp"})
 MAX_ITERATIONS = 60
 NEWTON_ITERATIONS = 10  # then bisection only
 
@@ -45,7 +49,7 @@ def _sums(a, h, x, m, count, nbr, kid, cnorm, d1):
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
 
-@numba.njit(parallel=True, **JIT)
+@numba.njit(**PAIR_JIT)
 def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status, d1):
     """Fill rho, omega and (if variable_h) h for the real particles, in place.
 

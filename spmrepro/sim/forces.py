@@ -26,6 +26,7 @@ import numpy as np
 from numba import prange
 
 from ..kernels import shape_d1
+from .density import PAIR_JIT
 from .riemann import alfven_field_star, total_pressure_star
 
 JIT = dict(cache=True, error_model="numpy")
@@ -86,7 +87,7 @@ def pack(x_ext, v, B, m, h, rho, omega, P, cs2, cf, u, psi, cnorm, parent, flip,
         tab[i, VOL] = m[a] / rho[a]
 
 
-@numba.njit(parallel=True, **JIT)
+@numba.njit(**PAIR_JIT)
 def gradients(n_real, tab, count, nbr, d1, grad):
     """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
 
@@ -174,7 +175,7 @@ def _fast_speed_along(cs2, bx, by, ex, ey, rho):
 N_ACC = 11
 
 
-@numba.njit(parallel=True, **JIT)
+@numba.njit(**PAIR_JIT)
 def rates(n_real, tab, grad, partner, count, nbr, d1, kid, stress, xi, xi_own_h, gamma, adiabatic, cleaning,
           second_order, alpha_v, alpha_b, alpha_u, n_chunk, dv, db, du, divB, divv, vsig):
     """dv/dt, d(B/rho)/dt, du/dt, div B, div v and the timestep signal speed of the real particles.
