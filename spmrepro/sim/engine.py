@@ -150,7 +150,8 @@ class Engine:
         B = s.B
         P = ph.eos.pressure(s.rho, s.u)
         cs2 = ph.eos.sound_speed2(s.rho, P)
-        cf = np.sqrt(cs2 + (B * B).sum(axis=1) / s.rho)
+        # |B|^2 by columns: numpy's sum over a length-2 row axis is ~10x slower than the two products
+        cf = np.sqrt(cs2 + (B[:, 0] * B[:, 0] + B[:, 1] * B[:, 1]) / s.rho)
         tab = np.empty((x_ext.shape[0], N_COL))
         pack(x_ext, s.v, B, s.m, s.h, s.rho, s.omega, P, cs2, cf, s.u, s.psi, self.cnorm, ghosts.parent, ghosts.flip,
              tab)
@@ -186,7 +187,7 @@ class Engine:
     def timestep(self, r: Rates) -> float:
         """dt = min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles (spec §8)."""
         h = self.state.h
-        accel = np.sqrt((r.dv * r.dv).sum(axis=1))
+        accel = np.sqrt(r.dv[:, 0] * r.dv[:, 0] + r.dv[:, 1] * r.dv[:, 1])
         with np.errstate(divide="ignore"):
             dt_c = np.min(self.physics.courant * h / r.vsig) if r.vsig.max() > 0 else math.inf
             dt_f = np.min(self.physics.force_factor * np.sqrt(h / accel)) if accel.max() > 0 else math.inf

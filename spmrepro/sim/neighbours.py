@@ -212,8 +212,9 @@ def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: 
     One pass into padded rows; `previous` (the last list) lends its buffer and row width, so a
     step neither allocates nor page-faults a new list; a row overflow widens the buffer and rescans.
     """
-    lo = x_ext.min(axis=0)
-    span = x_ext.max(axis=0) - lo
+    # per column: numpy's axis-0 reduction of an (N, 2) array is ~10x slower than two column reductions
+    lo = np.array([x_ext[:, 0].min(), x_ext[:, 1].min()])
+    span = np.array([x_ext[:, 0].max(), x_ext[:, 1].max()]) - lo
     cell = radius * max(float(hs_ext.min()), float(hs_ext.max()) / MAX_CELL_SPAN)
     ncx = max(1, int(span[0] / cell))
     ncy = max(1, int(span[1] / cell))
