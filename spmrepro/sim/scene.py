@@ -80,16 +80,19 @@ def read_scene_yaml(path) -> dict:
 
 
 # -- small typed getters: each names the key path on error ---------------------------------------------
-def _section(cfg, key, allowed, where):
-    value = cfg.get(key, {})
-    if value is None:
-        value = {}
+def _mapping(value, key, allowed, where, expected="a mapping"):
+    """`value` if it is a mapping whose keys are all in `allowed`; an InputError naming the key otherwise."""
     if not isinstance(value, dict):
-        raise InputError(f"{where}{key}: must be a mapping, got {value!r}")
+        raise InputError(f"{where}{key}: must be {expected}, got {value!r}")
     unknown = sorted(set(value) - allowed)
     if unknown:
         raise InputError(f"{where}{key}.{unknown[0]}: unknown key")
     return value
+
+
+def _section(cfg, key, allowed, where):
+    value = cfg.get(key, {})
+    return _mapping({} if value is None else value, key, allowed, where)
 
 
 def _number(cfg, key, where, default=None, lo=None, hi=None, lo_open=False, integer=False):
@@ -133,12 +136,7 @@ def _optional_section(cfg, key, allowed, where):
     value = cfg.get(key, False)
     if value is False or value is None:
         return None
-    if not isinstance(value, dict):
-        raise InputError(f"{where}{key}: must be a mapping or false, got {value!r}")
-    unknown = sorted(set(value) - allowed)
-    if unknown:
-        raise InputError(f"{where}{key}.{unknown[0]}: unknown key")
-    return value
+    return _mapping(value, key, allowed, where, expected="a mapping or false")
 
 
 def _eos(phys):
