@@ -21,6 +21,7 @@ import click
 import numpy as np
 import yaml
 
+from ..config import atomic_path
 from ..errors import InputError
 from .engine import Engine, Rates
 from .scene import Scene
@@ -38,9 +39,8 @@ def config_digest(cfg: dict) -> str:
 
 
 def _atomic_savez(path: Path, **arrays) -> None:
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, **arrays)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp, open(tmp, "wb") as handle:
+        np.savez(handle, **arrays)
 
 
 def _history_arrays(history: list[dict]) -> dict[str, np.ndarray]:
@@ -127,7 +127,6 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
         "last": _json_safe(history[-1]),
         "scene": scene.config,
     }
-    tmp = output / (SUMMARY + ".tmp")
-    tmp.write_text(json.dumps(summary, indent=2) + "\n")
-    os.replace(tmp, output / SUMMARY)
+    with atomic_path(output / SUMMARY) as tmp:
+        tmp.write_text(json.dumps(summary, indent=2) + "\n")
     return summary
