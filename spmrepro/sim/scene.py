@@ -95,10 +95,17 @@ def _section(cfg, key, allowed, where):
     return _mapping({} if value is None else value, key, allowed, where)
 
 
+def _given(cfg, key, where, default):
+    """Whether `cfg` names `key`; absent is fine with a default and an InputError without one."""
+    if key in cfg:
+        return True
+    if default is None:
+        raise InputError(f"{where}{key}: missing required key")
+    return False
+
+
 def _number(cfg, key, where, default=None, lo=None, hi=None, lo_open=False, integer=False):
-    if key not in cfg:
-        if default is None:
-            raise InputError(f"{where}{key}: missing required key")
+    if not _given(cfg, key, where, default):
         return default
     value = cfg[key]
     kind = int if integer else (int, float)
@@ -112,9 +119,7 @@ def _number(cfg, key, where, default=None, lo=None, hi=None, lo_open=False, inte
 
 
 def _vector(cfg, key, where, default=None, integer=False):
-    if key not in cfg:
-        if default is None:
-            raise InputError(f"{where}{key}: missing required key")
+    if not _given(cfg, key, where, default):
         return default
     value = cfg[key]
     kind = int if integer else (int, float)
