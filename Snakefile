@@ -19,6 +19,8 @@ include: "workflow/rules/checks.smk"
 # Rule `all` writes no tracked file that a rebuild would change (timings go to the git-ignored
 # results/benchmarks/); `snakemake --cores 2 cost_table` writes the committed cost table on purpose.
 include: "workflow/rules/bench.smk"
+# The accuracy-cost atlas (issue 11): its own target `accuracy_cost`, not part of `all`.
+include: "workflow/rules/atlas.smk"
 
 
 rule all:

@@ -90,3 +90,44 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
     # 256^2 until a 512^2 rebuild has been measured on a quiet machine (about 2 x 11 min on 2 cores at the
     # engine benchmark's rate; docs/as-built.md); delete this `set` line for the paper's 512^2
     set: {particles.lattice: [256, 256]}
+accuracy_cost:            # the accuracy-cost atlas (issue 11): `snakemake --cores 2 accuracy_cost`, not part of `all`
+  readme: README.md       # the report rewrites the README's accuracy-cost section (between its markers)
+  linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
+    kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]
+    h_over_dx: [1.0, 1.2, 1.5]
+    xi: [1.0, 0.5]
+    beta: [0.1, 0.01]
+    k_long: 1.0e-3
+    bands: [0.05, 0.25, 0.5]   # wavelengths >= 40, 8 and 4 dx
+    n_k: 60
+    n_theta: 86           # every degree of [0, theta_max]
+    theta_max: 85.0       # degrees; at 90 the exact slow speed vanishes (spmrepro/atlas/linear.py)
+  probe:                  # the engine's seconds per particle-step per (kernel, h, stress), 32^2 periodic lattice
+    scene: config/scenes/isolated-wave.yaml
+    kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]
+    h_over_dx: [1.0, 1.2, 1.5]
+    stress: [central, artificial, riemann]
+    lattice: 32
+    steps: 10
+    repeats: 5
+  pulse:                  # fixed-width pulse w = 0.1 on [-1, 1] x 8 rows, t = 0.4 (the slow mode along B0)
+    scene: config/scenes/isolated-wave.yaml
+    amplitude: 0.01
+    width: 0.1
+    half_length: 1.0
+    rows: 8
+    t_end: 0.4
+    columns: [50, 100, 200, 400]
+    configurations:       # a subset of the full product, so that the study runs in about 15 min on 2 cores
+      - {kernel: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4], h_over_dx: [1.2], xi: [1.0, 0.5], stress: [central], beta: [0.1]}
+      - {kernel: [cubic, quintic, wendland-c4], h_over_dx: [1.0, 1.5], xi: [0.5], stress: [central], beta: [0.1]}
+      - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [0.5], stress: [artificial, riemann], beta: [0.1]}
+      - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [1.0, 0.5], stress: [central], beta: [0.01]}
+  report:
+    threshold: 0.01       # 1 % phase error (and pulse E)
+    comparisons:
+      - {beta: 0.01, xi: 1.0, base: [cubic, 1.2], other: [quintic, 1.2]}
+      - {beta: 0.01, xi: 0.5, base: [cubic, 1.2], other: [quintic, 1.2]}
+      - {beta: 0.1, xi: 1.0, base: [cubic, 1.2], other: [quintic, 1.2]}
+      - {beta: 0.01, xi: 0.5, base: [quintic, 1.2], other: [gaussian, 1.5]}
+      - {beta: 0.1, xi: 0.5, base: [cubic, 1.2], other: [wendland-c4, 1.5], region: "k<=0.25"}

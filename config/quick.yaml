@@ -15,3 +15,14 @@ simulate:                 # every experiment's physics, at CI resolution
   colliding_flows: {set: {particles.settled.count: [225, 6]}}
   hydrostatic: {set: {particles.settled.count: [100, 12], run.t_end: 3.0}}
   blast_wave: {set: {particles.lattice: [64, 64]}}
+accuracy_cost:            # the atlas's code path at CI size
+  readme: null
+  linear: {kernels: [cubic, quintic], h_over_dx: [1.2], n_k: 12, n_theta: 18}
+  probe: {kernels: [cubic, quintic], h_over_dx: [1.2], stress: [central], lattice: 16, steps: 3, repeats: 1}
+  pulse:
+    columns: [25, 50, 100]
+    configurations:
+      - {kernel: [quintic], h_over_dx: [1.2], xi: [0.5], stress: [central], beta: [0.1]}
+  report:
+    comparisons:
+      - {beta: 0.01, xi: 1.0, base: [cubic, 1.2], other: [quintic, 1.2]}

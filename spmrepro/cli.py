@@ -77,6 +77,7 @@ COMMANDS = {
     "simulate": (_command(".sim.cli", "simulate"), "Run a particle scene (snapshots, checkpoints, resume)."),
     "settle": (_command(".sim.cli", "settle_command"), "Make the settled random particles a scene needs."),
     "analyse": (_command(".experiments.cli", "analyse_command"), "Reduce an experiment's snapshots to figure data."),
+    "atlas": (_command(".atlas.cli", "atlas"), "The accuracy-cost atlas: linear errors, engine costs, pulse runs."),
 }
 
 

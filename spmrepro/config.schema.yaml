@@ -34,6 +34,91 @@ properties:
       blast_wave:
         description: "Fig 11"
         $ref: "#/$defs/experiment"
+  accuracy_cost:
+    description: >
+      The accuracy-cost atlas (issue 11; workflow/rules/atlas.smk, spmrepro/atlas/): the linear phase errors of
+      every (kernel, h, xi, beta), the engine's measured cost per (kernel, h, stress), the fixed-width pulse
+      runs at several resolutions, and the generated table, figure and README section.
+    type: object
+    additionalProperties: false
+    required: [linear, probe, pulse, report]
+    properties:
+      readme:
+        description: The README whose accuracy-cost section the report rewrites (null or absent - only the .md file).
+        type: [string, "null"]
+      linear:
+        type: object
+        additionalProperties: false
+        required: [kernels, h_over_dx, xi, beta, k_long, bands, n_k, n_theta, theta_max]
+        properties:
+          kernels: {type: array, minItems: 1, items: {$ref: "#/$defs/kernel"}}
+          h_over_dx: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+          xi: {type: array, minItems: 1, items: {$ref: "#/$defs/xi"}}
+          beta: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+          k_long: {description: "the long-wavelength |k| (units pi/dx)", type: number, exclusiveMinimum: 0, maximum: 1}
+          bands: {description: "upper |k| of each band (units pi/dx)", type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1}}
+          n_k: {$ref: "#/$defs/count"}
+          n_theta: {$ref: "#/$defs/count"}
+          theta_max: {description: "largest angle (degrees, < 90: the slow mode's exact speed vanishes at 90)", type: number, minimum: 0, exclusiveMaximum: 90}
+      probe:
+        description: The engine cost probe per (kernel, h/dx) and stress (spmrepro/atlas/probe.py).
+        type: object
+        additionalProperties: false
+        required: [scene, kernels, h_over_dx, stress, lattice, steps, repeats]
+        properties:
+          scene: {type: string}
+          kernels: {type: array, minItems: 1, items: {$ref: "#/$defs/kernel"}}
+          h_over_dx: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+          stress: {type: array, minItems: 1, items: {$ref: "#/$defs/stress"}}
+          lattice: {type: integer, minimum: 8}
+          steps: {type: integer, minimum: 1}
+          repeats: {type: integer, minimum: 1}
+      pulse:
+        description: The fixed-width pulse runs (spmrepro/atlas/pulse.py); one run per configuration x resolution.
+        type: object
+        additionalProperties: false
+        required: [scene, amplitude, width, half_length, rows, t_end, columns, configurations]
+        properties:
+          scene: {type: string}
+          amplitude: {$ref: "#/$defs/positive"}
+          width: {description: "the pulse's e-folding half-width w (box units)", $ref: "#/$defs/positive"}
+          half_length: {$ref: "#/$defs/positive"}
+          rows: {type: integer, minimum: 1}
+          t_end: {$ref: "#/$defs/positive"}
+          columns: {description: "lattice columns N of each resolution", type: array, minItems: 1, items: {type: integer, minimum: 4}}
+          configurations:
+            description: Products of choice lists; the runs are their union.
+            type: array
+            items:
+              type: object
+              additionalProperties: false
+              required: [kernel, h_over_dx, xi, stress, beta]
+              properties:
+                kernel: {type: array, minItems: 1, items: {$ref: "#/$defs/kernel"}}
+                h_over_dx: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+                xi: {type: array, minItems: 1, items: {$ref: "#/$defs/xi"}}
+                stress: {type: array, minItems: 1, items: {$ref: "#/$defs/stress"}}
+                beta: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      report:
+        type: object
+        additionalProperties: false
+        required: [threshold, comparisons]
+        properties:
+          threshold: {description: "the phase (and pulse L1) error a recommendation must stay below", $ref: "#/$defs/positive"}
+          comparisons:
+            description: Pairs of linear configurations the README compares in a sentence (numbers from the table).
+            type: array
+            items:
+              type: object
+              additionalProperties: false
+              required: [beta, xi, base, other]
+              properties:
+                beta: {$ref: "#/$defs/positive"}
+                xi: {$ref: "#/$defs/xi"}
+                base: {description: "[kernel, h/dx]", type: array, minItems: 2, maxItems: 2}
+                other: {description: "[kernel, h/dx]", type: array, minItems: 2, maxItems: 2}
+                mode: {enum: [slow, fast]}
+                region: {type: string}
   linear:
     type: object
     additionalProperties: false
@@ -62,6 +147,9 @@ properties:
         $ref: "#/$defs/stability"
 
 $defs:
+  stress:
+    type: string
+    enum: [central, artificial, riemann]
   kernel:
     type: string
     enum: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]

@@ -51,4 +51,5 @@ def test_one_and_two_threads_write_identical_files(tmp_path):
     for s in (s1, s2):
         s.pop("wall_seconds_this_session")
         s.pop("cpu_seconds_this_session")      # measured costs, not results
+        s.pop("step_seconds_this_session")
     assert s1 == s2

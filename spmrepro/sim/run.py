@@ -3,7 +3,8 @@
 Output directory layout:
   snapshot.npz    final particles (x, v, B in Gaussian units, rho, P, u, psi, h, omega, m,
                   h|div B|/|B|), per-step diagnostics as history_<name> arrays, and the scene YAML
-  summary.json    scene name, parameters, steps, wall and CPU time, first and last diagnostics, and why the run
+  summary.json    scene name, parameters, steps, wall and CPU time (and the wall time of the step loop alone,
+                  without engine set-up and numba compilation), first and last diagnostics, and why the run
                   ended ("end": t_end | v_max_below | max_steps; "finished" unless max_steps)
   checkpoint.npz  engine state every run.checkpoint_every steps (written atomically: a crash or a
                   guard stop leaves the last good one); `resume=True` continues from it
@@ -113,6 +114,7 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
         return (f"t = {s.t:.5g} / {run.t_end:g}{stop} ({100 * s.t / run.t_end:.1f} %), step {s.step}, "
                 f"dt = {now['dt']:.3g}, max|v| = {now['v_max']:.3g}")
 
+    loop0 = time.perf_counter()
     with Progress(scene.name, progress) as bar:
         while (end := run.end_reason(s.t, s.step, history[-1]["v_max"], v_reached)) is None:
             engine.step(min(engine.dt, run.t_end - s.t))
@@ -122,7 +124,7 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
                 save_checkpoint(output / CHECKPOINT, engine, history, digest)
             bar.update(s.t / run.t_end, status)
         bar.finish(f"finished ({end}): {status()}")
-    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    wall, cpu, loop = time.perf_counter() - wall0, time.process_time() - cpu0, time.perf_counter() - loop0
     save_checkpoint(output / CHECKPOINT, engine, history, digest)
     r = engine.rates
     B = s.B
@@ -140,6 +142,7 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
         "finished": end != "max_steps",
         "wall_seconds_this_session": wall,
         "cpu_seconds_this_session": cpu,
+        "step_seconds_this_session": loop,
         "first": _json_safe(history[0]),
         "last": _json_safe(history[-1]),
         "scene": scene.config,

@@ -1,0 +1,11 @@
+"""The accuracy-cost atlas (issue 11): what each gain in accuracy costs in time.
+
+Modules, one concept each:
+  linear    phase-velocity errors of the linear analysis (eq 19) per kernel, h, xi, beta
+  probe     the engine's measured cost per (kernel, h, stress): neighbours, seconds per particle-step
+  pulse     the fixed-width pulse: scene overrides, the L1 error against d'Alembert, convergence order
+  pareto    the Pareto front of (cost, error) points
+  table     the atlas table (accuracy_cost.csv): rows from the measures above
+  report    the README section generated from the table: sentences and the recommendation table
+  figure    accuracy_cost.png: error against cost, log-log, Pareto front; convergence panel
+"""

@@ -1,0 +1,127 @@
+"""`spmrepro atlas ...`: the accuracy-cost atlas, one subcommand per pipeline step (workflow/rules/atlas.smk).
+
+Every subcommand takes the config section `accuracy_cost` as JSON (--spec, what the pipeline passes),
+validated against spmrepro/config.schema.yaml.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import click
+
+from ..errors import InputError
+
+
+def _spec(text) -> dict:
+    from ..config import _validate, load_schema
+
+    try:
+        spec = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise InputError(f"--spec: not valid JSON ({err.msg} at character {err.pos})") from None
+    schema = load_schema()
+    sub = dict(schema["properties"]["accuracy_cost"])
+    sub["$defs"] = schema["$defs"]
+    _validate(spec, sub, prefix="accuracy_cost")
+    return spec
+
+
+def _write_json(path, data) -> None:
+    from ..config import atomic_path
+
+    with atomic_path(Path(path)) as tmp:
+        tmp.write_text(json.dumps(data, indent=1) + "\n")
+
+
+_spec_option = click.option("--spec", required=True, help="The config section accuracy_cost as JSON.")
+_output_option = click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="File to write.")
+
+
+@click.group("atlas", short_help="The accuracy-cost atlas: linear errors, engine costs, pulse runs, table, figure.")
+def atlas():
+    """The accuracy-cost atlas (issue 11): what each gain in accuracy costs in time."""
+
+
+@atlas.command("linear")
+@_spec_option
+@_output_option
+def linear_command(spec, output):
+    """Worst slow/fast phase errors of every (kernel, h, xi, beta) of accuracy_cost.linear -> JSON."""
+    from .linear import linear_rows
+
+    _write_json(output, linear_rows(_spec(spec)["linear"]))
+    click.echo(f"wrote {output}", err=True)
+
+
+@atlas.command("probe")
+@_spec_option
+@click.option("--stress", required=True, type=click.Choice(["central", "artificial", "riemann"]))
+@_output_option
+def probe_command(spec, stress, output):
+    """Measured neighbours and seconds per particle-step of every (kernel, h) of accuracy_cost.probe (1 thread)."""
+    import numba
+
+    from .probe import probe_rows
+
+    section = _spec(spec)["probe"]
+    numba.set_num_threads(1)
+    _write_json(output, probe_rows(section, stress))
+    click.echo(f"wrote {output}", err=True)
+
+
+@atlas.command("table")
+@click.option("--linear", "linear_file", required=True, type=click.Path(dir_okay=False, exists=True))
+@click.option("--probe", "probe_files", multiple=True, type=click.Path(dir_okay=False, exists=True))
+@click.option("--run", "runs", multiple=True, nargs=2, type=click.Path(exists=True),
+              help="A pulse run: its directory (snapshot.npz, summary.json) and its benchmark file.")
+@_output_option
+def table_command(linear_file, probe_files, runs, output):
+    """Join the linear errors, the probes and the pulse runs into accuracy_cost.csv."""
+    from ..experiments.snapshot import load_snapshot
+    from .table import linear_table, order_rows, pulse_row, write_table
+
+    probes = [p for f in probe_files for p in json.loads(Path(f).read_text())]
+    rows = linear_table(json.loads(Path(linear_file).read_text()), probes)
+    pulses = []
+    for run_dir, benchmark in runs:
+        snap = load_snapshot(Path(run_dir) / "snapshot.npz")
+        run = {"kernel": snap.kernel, "h_over_dx": float(snap.setting("h_fact")), "xi": snap.xi,
+               "stress": snap.setting("physics.stress"), "columns": int(snap.setting("particles.lattice")[0])}
+        pulses.append(pulse_row(run, snap.beta, run_dir, benchmark))
+    write_table(output, rows + pulses + order_rows(pulses))
+    click.echo(f"wrote {output}", err=True)
+
+
+@atlas.command("plot")
+@click.argument("table", type=click.Path(dir_okay=False, exists=True))
+@_spec_option
+@click.option("--output", "-o", "outputs", multiple=True, required=True, type=click.Path(dir_okay=False))
+def plot_command(table, spec, outputs):
+    """Draw accuracy_cost.png (and/or .pdf) from the table."""
+    from .figure import draw
+    from .table import read_table
+
+    draw(read_table(table), outputs, _spec(spec)["report"]["threshold"])
+    click.echo(f"wrote {', '.join(outputs)}", err=True)
+
+
+@atlas.command("report")
+@click.argument("table", type=click.Path(dir_okay=False, exists=True))
+@_spec_option
+@_output_option
+@click.option("--readme", default=None, type=click.Path(dir_okay=False, exists=True),
+              help="Also splice the section into this README between its accuracy-cost markers.")
+def report_command(table, spec, output, readme):
+    """The README section (sentences, recommendation table) generated from the table."""
+    from ..config import atomic_path
+    from .report import section, splice
+    from .table import read_table
+
+    report = _spec(spec)["report"]
+    text = section(read_table(table), report["comparisons"], report["threshold"])
+    with atomic_path(Path(output)) as tmp:
+        tmp.write_text(text)
+    if readme:
+        splice(readme, text)
+    click.echo(f"wrote {output}" + (f" and {readme}" if readme else ""), err=True)

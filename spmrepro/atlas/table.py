@@ -1,0 +1,133 @@
+"""The atlas table, results/accuracy_cost.csv: one row per (configuration, measure), every number measured.
+
+Columns (empty where a column does not apply to the row's part):
+  part               linear | pulse | order
+  kernel, h_over_dx, xi, beta, stress, columns (the pulse's lattice columns N), dx
+  mode, region       linear rows: slow | fast; long | k<=0.25 | k<=0.5 (spmrepro/atlas/linear.py)
+  measure, value     phase_error (worst |c_num/c_exact - 1|), l1_relative (the pulse's E,
+                     spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions)
+  unstable           linear rows: omega^2 < 0 somewhere in the region (value is then empty)
+  lattice_neighbours neighbours per particle on the square lattice (kernel support x h/dx)
+  neighbours         the engine's mean neighbour count (probe for linear rows, the run's last step for pulses)
+  seconds_per_particle_step   linear rows: the probe's median (spmrepro/atlas/probe.py, stress central);
+                     pulse rows: the run's step-loop seconds / (particles x steps) (summary.json)
+  dt_over_dx         the engine's time step in units of dx/c (linear rows: probe)
+  particles, steps, step_seconds (the run's step loop), wall_seconds and max_rss_mb (the run's snakemake
+                     benchmark file: the whole process, numba cache load included)
+Timings are this machine's under its load at the time (a shared 2-core machine, one numba thread per job).
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..config import atomic_path
+from ..experiments.snapshot import load_snapshot
+from .linear import lattice_neighbours
+from .pulse import convergence_order, relative_l1
+
+COLUMNS = ["part", "kernel", "h_over_dx", "xi", "beta", "stress", "columns", "dx", "mode", "region", "measure",
+           "value", "unstable", "lattice_neighbours", "neighbours", "seconds_per_particle_step", "dt_over_dx",
+           "particles", "steps", "step_seconds", "wall_seconds", "max_rss_mb"]
+
+
+def read_benchmark(path) -> dict:
+    """Wall seconds and peak resident memory (MB) of one snakemake benchmark file."""
+    with open(path) as handle:
+        record = next(csv.DictReader(handle, delimiter="\t"))
+    rss = record.get("max_rss", "NA")
+    return {"wall_seconds": float(record["s"]), "max_rss_mb": float(rss) if rss not in ("NA", "-", "") else None}
+
+
+def linear_table(linear_rows, probes) -> list[dict]:
+    """Linear rows joined with the probe's cost of the same kernel and h (stress central)."""
+    cost = {(p["kernel"], p["h_over_dx"]): p for p in probes if p["stress"] == "central"}
+    rows = []
+    for r in linear_rows:
+        p = cost.get((r["kernel"], r["h_over_dx"]), {})
+        rows.append({"part": "linear", "kernel": r["kernel"], "h_over_dx": r["h_over_dx"], "xi": r["xi"],
+                     "beta": r["beta"], "stress": "central", "mode": r["mode"], "region": r["region"],
+                     "measure": "phase_error", "value": None if r["unstable"] else r["error"],
+                     "unstable": r["unstable"], "lattice_neighbours": r["lattice_neighbours"],
+                     "neighbours": p.get("neighbours"), "seconds_per_particle_step": p.get("seconds_per_particle_step"),
+                     "dt_over_dx": p.get("dt_over_dx")})
+    return rows
+
+
+def pulse_row(run: dict, beta: float, run_dir, benchmark) -> dict:
+    """One pulse run: its relative L1 error and its measured costs."""
+    run_dir = Path(run_dir)
+    snap = load_snapshot(run_dir / "snapshot.npz")
+    summary = json.loads((run_dir / "summary.json").read_text())
+    particles, steps = summary["particles"], summary["steps"]
+    loop = summary["step_seconds_this_session"]
+    lo, hi = snap.setting("box.lo"), snap.setting("box.hi")
+    dx = (hi[0] - lo[0]) / run["columns"]
+    return {"part": "pulse", **run, "beta": beta, "dx": dx, "measure": "l1_relative", "value": relative_l1(snap),
+            "lattice_neighbours": lattice_neighbours(run["kernel"], run["h_over_dx"]),
+            "neighbours": summary["last"]["neighbours"],
+            "seconds_per_particle_step": loop / (particles * steps) if steps else None,
+            "dt_over_dx": summary["last"]["dt"] / dx, "particles": particles, "steps": steps, "step_seconds": loop,
+            **read_benchmark(benchmark)}
+
+
+def order_rows(pulse_rows) -> list[dict]:
+    """The convergence order of E for every configuration run at two or more resolutions."""
+    groups = {}
+    for r in pulse_rows:
+        groups.setdefault((r["kernel"], r["h_over_dx"], r["xi"], r["stress"], r["beta"]), []).append(r)
+    rows = []
+    for (kernel, h, xi, stress, beta), runs in groups.items():
+        if len(runs) < 2:
+            continue
+        order = convergence_order([r["dx"] for r in runs], [r["value"] for r in runs])
+        rows.append({"part": "order", "kernel": kernel, "h_over_dx": h, "xi": xi, "beta": beta, "stress": stress,
+                     "measure": "l1_order", "value": None if math.isnan(order) else order,
+                     "columns": "/".join(str(r["columns"]) for r in sorted(runs, key=lambda r: r["columns"]))})
+    return rows
+
+
+def _cell(value):
+    if value is None:
+        return ""
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return "" if math.isnan(value) else f"{value:.6g}"
+    return str(value)
+
+
+def write_table(path, rows) -> None:
+    with atomic_path(Path(path)) as tmp, open(tmp, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(COLUMNS)
+        for row in rows:
+            writer.writerow([_cell(row.get(c)) for c in COLUMNS])
+
+
+def read_table(path) -> list[dict]:
+    """The CSV back as dicts of floats (numbers), bools (unstable) and strings; empty cells are None."""
+    numeric = {"h_over_dx", "xi", "beta", "dx", "value", "lattice_neighbours", "neighbours",
+               "seconds_per_particle_step", "dt_over_dx", "particles", "steps", "step_seconds", "wall_seconds",
+               "max_rss_mb"}
+    rows = []
+    with open(path, newline="") as handle:
+        for rec in csv.DictReader(handle):
+            row = {}
+            for key, text in rec.items():
+                if text == "":
+                    row[key] = None
+                elif key in numeric:
+                    row[key] = float(text)
+                elif key == "columns":
+                    row[key] = int(text) if text.isdigit() else text
+                elif key == "unstable":
+                    row[key] = text == "true"
+                else:
+                    row[key] = text
+            rows.append(row)
+    return rows

@@ -1,0 +1,145 @@
+"""The accuracy-cost atlas (issue 11): its measures on known inputs, and the quick pipeline end to end."""
+import csv
+import math
+import subprocess
+
+import numpy as np
+import pytest
+from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, snakemake, snapshot
+
+from spmrepro.atlas.linear import lattice_neighbours, worst_errors
+from spmrepro.atlas.pareto import pareto_front
+from spmrepro.atlas.pulse import convergence_order, pulse_runs, relative_l1, run_overrides
+from spmrepro.atlas.report import BEGIN, END, comparison_sentence, recommendation_table, splice
+from spmrepro.experiments.isolated_wave import exact_velocity
+from spmrepro.experiments.snapshot import Snapshot
+
+PULSE = {"amplitude": 0.01, "width": 0.1, "half_length": 1.0, "rows": 4, "t_end": 0.4, "columns": [100, 200],
+         "configurations": [{"kernel": ["cubic"], "h_over_dx": [1.2], "xi": [0.5], "stress": ["central"], "beta": [0.1]}]}
+
+
+def pulse_snapshot(columns, shift=0.0):
+    """A lattice snapshot of the pulse scene whose v_x is the exact solution at t_end, moved by `shift`."""
+    rows, dx = PULSE["rows"], 2.0 / columns
+    x = (np.arange(columns) + 0.5) * dx - 1.0
+    y = (np.arange(rows) + 0.5) * dx - 0.5 * rows * dx
+    xx, yy = np.meshgrid(x, y, indexing="ij")
+    pos = np.column_stack([xx.ravel(), yy.ravel()])
+    v = np.zeros_like(pos)
+    v[:, 0] = exact_velocity(pos[:, 0] - shift, PULSE["t_end"], PULSE["amplitude"], PULSE["width"])
+    snap = Snapshot({"x": pos, "v": v})
+    snap.t, snap.path = PULSE["t_end"], "synthetic"
+    snap.scene = {"box": {"lo": [-1.0, -0.5 * rows * dx], "hi": [1.0, 0.5 * rows * dx]}, "h_fact": 1.2,
+                  "particles": {"lattice": [columns, rows]},
+                  "initial": {"pulse": {"amplitude": PULSE["amplitude"], "width": PULSE["width"]}}}
+    return snap
+
+
+def test_l1_is_zero_for_the_exact_solution():
+    assert relative_l1(pulse_snapshot(200)) == 0.0
+
+
+def test_l1_of_a_shifted_pulse_is_twice_the_shift():
+    """E = (1/L) int_0^L |f(x - d) - f(x)| dx / 1 -> d int |f'| dx = 2 d for a unit bump on L = 1."""
+    shift = 1e-3
+    assert relative_l1(pulse_snapshot(2000, shift)) == pytest.approx(2 * shift, rel=1e-2)
+
+
+def test_convergence_order_of_a_synthetic_sequence():
+    dx = np.array([0.04, 0.02, 0.01])
+    assert convergence_order(dx, 3.0 * dx ** 2) == pytest.approx(2.0, abs=1e-12)
+    assert math.isnan(convergence_order(dx[:1], dx[:1]))
+
+
+def test_pareto_front_keeps_the_non_dominated_points_in_cost_order():
+    cost = [1.0, 2.0, 3.0, 1.5, 4.0, np.nan]
+    error = [0.5, 0.1, 0.2, 0.6, 0.01, 0.0]
+    assert pareto_front(cost, error).tolist() == [0, 1, 4]
+
+
+def test_lattice_neighbours_from_the_support():
+    assert lattice_neighbours("cubic", 1.0) == 8          # r < 2 dx: the 3 x 3 block less the particle
+    assert lattice_neighbours("quintic", 1.0) == 24       # r^2 < 9: shells r^2 = 1, 2, 4, 5, 8 of 4, 4, 4, 8, 4
+
+
+def test_linear_errors_report_instability_as_such():
+    """W_4 at h = dx, xi = 1, beta = 0.01 is unstable (paper §4.1, Fig 2): omega^2 < 0, not an error value;
+    the Gaussian at h = 1.5 dx, xi = 1/2 is accurate to a few 1e-5 at long wavelengths."""
+    bad = worst_errors("cubic", 1.0, 0.01, 1.0, n_k=8, n_theta=10)
+    assert bad[("slow", "long")][1] and math.isnan(bad[("slow", "long")][0])
+    good = worst_errors("gaussian", 1.5, 0.01, 0.5, n_k=8, n_theta=10)
+    assert not good[("slow", "long")][1] and good[("slow", "long")][0] < 1e-4
+
+
+def test_pulse_runs_are_the_product_times_the_resolutions():
+    runs = pulse_runs(PULSE)
+    assert sorted(runs) == ["cubic_h1.2_xi0.5_central_beta0.1_n100", "cubic_h1.2_xi0.5_central_beta0.1_n200"]
+    sets = run_overrides(PULSE, runs["cubic_h1.2_xi0.5_central_beta0.1_n200"])
+    assert "particles.lattice=[200, 4]" in sets and "box.hi=[1.0, 0.02]" in sets
+
+
+def _linear(entries):
+    return {key: {"step": cost, "dt": 0.1, "cost": cost / 0.1, "neighbours": n, ("slow", "long"): slow,
+                  ("fast", "long"): fast} for key, cost, n, slow, fast in entries}
+
+
+def test_recommendation_is_the_cheapest_below_threshold_and_the_sentence_uses_the_table():
+    linear = _linear([(("cubic", 1.2, 0.5, 0.01), 1.0, 20, (0.05, False), (0.001, False)),
+                      (("quintic", 1.2, 0.5, 0.01), 2.0, 36, (0.005, False), (0.002, False)),
+                      (("gaussian", 1.5, 0.5, 0.01), 8.0, 248, (0.0001, False), (0.0001, False)),
+                      (("wendland-c2", 1.0, 0.5, 0.01), 0.5, 8, (math.nan, True), (0.001, False))])
+    table = "\n".join(recommendation_table(linear, 0.01))
+    assert "| 0.01 | long wavelengths (|k| -> 0) | quintic h=1.2dx, xi=0.5 |" in table and "2 of 4" in table
+    sentence = comparison_sentence(linear, 0.01, 0.5, ["cubic", 1.2], ["quintic", 1.2])
+    assert "costs 2x the cubic's" in sentence and "cuts" in sentence and "10x" in sentence
+    assert "unstable" in comparison_sentence(linear, 0.01, 0.5, ["cubic", 1.2], ["wendland-c2", 1.0])
+
+
+def test_splice_replaces_only_the_marked_section(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text(f"intro\n{BEGIN}\nold\n{END}\noutro\n")
+    splice(readme, f"{BEGIN}\nnew\n{END}\n")
+    assert readme.read_text() == f"intro\n{BEGIN}\nnew\n{END}\noutro\n"
+
+
+def test_bad_spec_is_one_line_exit_2(tmp_path):
+    out = tmp_path / "linear.json"
+    proc = subprocess.run([SPMREPRO, "atlas", "linear", "--spec", '{"linear": {}}', "--output", str(out)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert "accuracy_cost" in proc.stderr and not out.exists()
+
+
+@pytest.fixture(scope="module")
+def atlas_run(tmp_path_factory):
+    workdir = copy_workflow(tmp_path_factory.mktemp("atlas"))
+    before = snapshot(workdir)
+    log = snakemake(workdir, *QUICK, "--", "accuracy_cost")
+    return workdir, log, before
+
+
+def test_quick_atlas_measures_every_part(atlas_run):
+    """The real code path at CI size: linear errors with probe costs, pulse runs with their own timers and
+    benchmark files, a convergence order, the figure and the generated section."""
+    workdir, _, _ = atlas_run
+    results = workdir / QUICK_RESULTS
+    with open(results / "accuracy_cost.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    parts = {r["part"] for r in rows}
+    assert parts == {"linear", "pulse", "order"}
+    linear = [r for r in rows if r["part"] == "linear"]
+    assert all(float(r["seconds_per_particle_step"]) > 0 for r in linear)
+    assert all((r["value"] == "") == (r["unstable"] == "true") for r in linear)
+    pulses = [r for r in rows if r["part"] == "pulse"]
+    assert len(pulses) == 3 and all(float(r["wall_seconds"]) > 0 and float(r["max_rss_mb"]) > 0 for r in pulses)
+    errors = [float(r["value"]) for r in sorted(pulses, key=lambda r: int(r["columns"]))]
+    assert errors[0] > errors[1] > errors[2]              # the fixed-width pulse converges
+    assert (results / "figures" / "accuracy_cost.png").stat().st_size > 0
+    text = (results / "accuracy_cost.md").read_text()
+    assert text.startswith(BEGIN) and END in text
+
+
+def test_quick_atlas_leaves_committed_files_and_reruns_nothing(atlas_run):
+    workdir, _, before = atlas_run
+    assert snapshot(workdir) == before
+    assert "Nothing to be done" in snakemake(workdir, "-n", *QUICK, "--", "accuracy_cost")

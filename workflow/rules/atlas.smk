@@ -1,0 +1,142 @@
+# The accuracy-cost atlas (issue 11): `snakemake --cores 2 accuracy_cost`. Not part of rule `all`: its
+# table holds this machine's timings, so a default rebuild never rewrites the committed atlas files.
+#
+#   atlas_linear   <results>/atlas/linear.json            worst phase errors (spmrepro/atlas/linear.py)
+#   atlas_probe    <results>/atlas/probe-{stress}.json    engine cost per (kernel, h) (spmrepro/atlas/probe.py)
+#   atlas_pulse    <results>/atlas/pulse/{run}/           one fixed-width pulse run (`spmrepro simulate`)
+#   atlas_table    <results>/accuracy_cost.csv            everything joined (spmrepro/atlas/table.py)
+#   atlas_figure   <results>/figures/accuracy_cost.png
+#   atlas_report   <results>/accuracy_cost.md             the README section (and the README, config `readme`)
+from spmrepro.atlas.pulse import pulse_runs, run_overrides
+
+ATLAS = config.get("accuracy_cost")
+ATLAS_SPEC = json.dumps(ATLAS, sort_keys=True) if ATLAS else "{}"
+ATLAS_RUNS = pulse_runs(ATLAS["pulse"]) if ATLAS else {}
+ATLAS_CODE = code(*RUN_CODE, "config.schema.yaml", "atlas/__init__.py", "atlas/cli.py")
+
+
+def atlas_run_options(wildcards):
+    return " ".join(f"--set {s!r}" for s in run_overrides(ATLAS["pulse"], ATLAS_RUNS[wildcards.run]))
+
+
+rule atlas_linear:
+    input:
+        code=ATLAS_CODE + code(*SOLVER_CODE, "atlas/linear.py"),
+    output:
+        results_path("atlas/linear.json"),
+    message:
+        "atlas: worst linear phase errors of every kernel, h, xi, beta -> {output}"
+    params:
+        spec=ATLAS_SPEC,
+    log:
+        results_path("logs/atlas_linear.log"),
+    benchmark:
+        results_path("benchmarks/atlas_linear/linear.tsv")
+    shell:
+        "spmrepro atlas linear --spec {params.spec:q} --output {output} 2> {log}"
+
+
+rule atlas_probe:
+    input:
+        scene=ATLAS["probe"]["scene"] if ATLAS else [],
+        code=ATLAS_CODE + ENGINE_CODE + code("atlas/probe.py"),
+    output:
+        results_path("atlas/probe-{stress}.json"),
+    message:
+        "atlas: the engine's seconds per particle-step ({wildcards.stress} stress) -> {output}"
+    params:
+        spec=ATLAS_SPEC,
+    wildcard_constraints:
+        stress="central|artificial|riemann",
+    log:
+        results_path("logs/atlas_probe/{stress}.log"),
+    benchmark:
+        results_path("benchmarks/atlas_probe/{stress}.tsv")
+    shell:
+        "spmrepro atlas probe --spec {params.spec:q} --stress {wildcards.stress} --output {output} 2> {log}"
+
+
+rule atlas_pulse:
+    input:
+        scene=ATLAS["pulse"]["scene"] if ATLAS else [],
+        code=ENGINE_CODE,
+    output:
+        snapshot=results_path("atlas/pulse/{run}/snapshot.npz"),
+        summary=results_path("atlas/pulse/{run}/summary.json"),
+    message:
+        "atlas: fixed-width pulse {wildcards.run}"
+    params:
+        options=atlas_run_options,
+        outdir=lambda wildcards, output: str(Path(output.snapshot).parent),
+    wildcard_constraints:
+        run="|".join(ATLAS_RUNS) or "none",
+    log:
+        results_path("logs/atlas_pulse/{run}.log"),
+    benchmark:
+        results_path("benchmarks/atlas_pulse/{run}.tsv")
+    shell:
+        "spmrepro simulate {input.scene} --output {params.outdir} {params.options} --threads 1 --no-progress 2> {log}"
+
+
+rule atlas_table:
+    input:
+        linear=results_path("atlas/linear.json"),
+        probes=[results_path(f"atlas/probe-{s}.json") for s in (ATLAS["probe"]["stress"] if ATLAS else [])],
+        runs=[results_path(f"atlas/pulse/{run}/summary.json") for run in ATLAS_RUNS],
+        benchmarks=[results_path(f"benchmarks/atlas_pulse/{run}.tsv") for run in ATLAS_RUNS],
+        code=ATLAS_CODE + code("atlas/table.py", "atlas/pulse.py", "atlas/linear.py", "experiments/isolated_wave.py",
+                               "experiments/snapshot.py"),
+    output:
+        results_path("accuracy_cost.csv"),
+    message:
+        "atlas: the accuracy-cost table -> {output}"
+    params:
+        options=lambda wildcards, input: " ".join(
+            [f"--probe {p}" for p in input.probes]
+            + [f"--run {Path(s).parent} {b}" for s, b in zip(input.runs, input.benchmarks)]),
+    log:
+        results_path("logs/atlas_table.log"),
+    shell:
+        "spmrepro atlas table --linear {input.linear} {params.options} --output {output} 2> {log}"
+
+
+rule atlas_figure:
+    input:
+        table=results_path("accuracy_cost.csv"),
+        code=ATLAS_CODE + code("atlas/figure.py", "atlas/pareto.py", "atlas/table.py", "figures/style.py"),
+    output:
+        results_path("figures/accuracy_cost.png"),
+    message:
+        "atlas: error against cost, Pareto fronts, convergence -> {output}"
+    params:
+        spec=ATLAS_SPEC,
+    log:
+        results_path("logs/atlas_figure.log"),
+    shell:
+        "spmrepro atlas plot {input.table} --spec {params.spec:q} --output {output} 2> {log}"
+
+
+rule atlas_report:
+    input:
+        table=results_path("accuracy_cost.csv"),
+        code=ATLAS_CODE + code("atlas/report.py", "atlas/table.py"),
+    output:
+        results_path("accuracy_cost.md"),
+    message:
+        "atlas: the README section from the table -> {output}"
+    params:
+        spec=ATLAS_SPEC,
+        readme=f"--readme {ATLAS['readme']}" if ATLAS and ATLAS.get("readme") else "",
+    log:
+        results_path("logs/atlas_report.log"),
+    shell:
+        "spmrepro atlas report {input.table} --spec {params.spec:q} --output {output} {params.readme} 2> {log}"
+
+
+rule accuracy_cost:
+    message:
+        "the accuracy-cost atlas is up to date"
+    input:
+        results_path("accuracy_cost.csv"),
+        results_path("figures/accuracy_cost.png"),
+        results_path("accuracy_cost.md"),
