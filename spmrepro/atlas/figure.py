@@ -12,8 +12,10 @@ labels the configurations on it.
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.ticker import NullFormatter
 
-from ..figures.style import KERNEL_COLOURS, KERNEL_LABELS, figure, panel_letter, save
+from ..figures.style import KERNEL_COLOURS, KERNEL_LABELS, figure, panel_letter, save, unstable_legend_handle
 from .pareto import pareto_front
 
 XI_MARKERS = {1.0: "o", 0.5: "s"}
@@ -25,7 +27,14 @@ def _label(r, with_stress=False):
     return text + (f" {r['stress']} b{r['beta']:g} n{r['columns']}" if with_stress else "")
 
 
-def _scatter(ax, points, cost_key, title, with_stress=False):
+def _logs(ax):
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.yaxis.set_minor_formatter(NullFormatter())
+
+
+def _scatter(ax, points, cost_key, with_stress=False):
     """points: rows with cost_key, value (None when unstable) and unstable."""
     cost = np.array([p[cost_key] for p in points], dtype=float)
     err = np.array([np.nan if p["value"] is None else p["value"] for p in points], dtype=float)
@@ -45,9 +54,7 @@ def _scatter(ax, points, cost_key, title, with_stress=False):
         for i in front:
             ax.annotate(_label(points[i], with_stress), (cost[i], err[i]), fontsize=5.5, xytext=(3, 2),
                         textcoords="offset points")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_title(title)
+    _logs(ax)
 
 
 def draw(rows, outputs, threshold=0.01):
@@ -56,23 +63,29 @@ def draw(rows, outputs, threshold=0.01):
     orders = {(r["kernel"], r["h_over_dx"], r["xi"], r["stress"], r["beta"]): r["value"]
               for r in rows if r["part"] == "order"}
     betas = sorted({r["beta"] for r in linear}, reverse=True)
-    fig, axes = figure(2, len(betas) + 1)
-    axes = np.atleast_2d(axes)
+    fig, axes = figure(2, len(betas) + 1, layout="constrained")
+    fig.set_size_inches(4.6 * (len(betas) + 1), 7.6)
     for j, beta in enumerate(betas):
         for i, region in enumerate(["long", "k<=0.25"]):
             ax = axes[i, j]
             pts = [r for r in linear if r["beta"] == beta and r["region"] == region]
-            _scatter(ax, pts, "seconds_per_particle_step", f"linear, slow mode, beta = {beta:g}, {region}")
+            _scatter(ax, pts, "seconds_per_particle_step")
             ax.axhline(threshold, color="0.6", ls=":", lw=0.8)
             ax.set_xlabel("seconds per particle-step (engine, central)")
-            ax.set_ylabel(r"worst $|c_{\rm num}/c_{\rm exact} - 1|$ (x: unstable)")
-            panel_letter(ax, "abcdef"[2 * j + i])
+            ax.set_ylabel(r"worst slow-mode $|c_{\rm num}/c_{\rm exact} - 1|$")
+            panel_letter(ax, "abcd"[2 * j + i], f"linear, beta = {beta:g}, {region}")
+    handles = [Line2D([], [], color="k", marker=m, ls="none", mfc="none" if xi == 1.0 else "k", label=f"xi = {xi:g}")
+               for xi, m in XI_MARKERS.items()]
+    handles += [Line2D([], [], color=c, marker="s", ls="none", label=KERNEL_LABELS[k]) for k, c in KERNEL_COLOURS.items()]
+    handles += [unstable_legend_handle(), Line2D([], [], color="0.3", lw=0.8, label="Pareto front"),
+                Line2D([], [], color="0.6", ls=":", lw=0.8, label=f"{100 * threshold:g} %")]
+    axes[0, 0].legend(handles=handles, fontsize=5.5, loc="lower left", ncol=2)
     ax = axes[0, -1]
     if pulses:
-        _scatter(ax, pulses, "step_seconds", "fixed-width pulse", with_stress=True)
+        _scatter(ax, pulses, "step_seconds", with_stress=True)
     ax.set_xlabel("wall seconds of the step loop")
     ax.set_ylabel("relative L1 error E")
-    panel_letter(ax, "e")
+    panel_letter(ax, "e", "fixed-width pulse, one marker per run")
     ax = axes[1, -1]
     groups = {}
     for r in pulses:
@@ -89,10 +102,9 @@ def draw(rows, outputs, threshold=0.01):
     ax.set_yscale("log")
     ax.set_xlabel(r"$\Delta x$")
     ax.set_ylabel("relative L1 error E")
-    ax.set_title("convergence of the fixed-width pulse")
     if groups:
         ax.legend(fontsize=4.5, ncol=2, loc="lower right")
-    panel_letter(ax, "f")
-    fig.suptitle("What accuracy costs: open markers xi = 1, filled xi = 1/2; colour = kernel; "
-                 "triangles artificial, diamonds riemann stress", fontsize=7)
+    panel_letter(ax, "f", "convergence of the pulse, measured order p")
+    fig.suptitle("What accuracy costs: open markers xi = 1, filled xi = 1/2, colour = kernel; "
+                 "pulse: triangles artificial, diamonds riemann stress; x = unstable (omega^2 < 0)", fontsize=8)
     save(fig, outputs)
