@@ -30,7 +30,20 @@ def load_schema() -> dict:
     return yaml.safe_load(SCHEMA.read_text())
 
 
-class FloatLoader(yaml.SafeLoader):
+class UniqueKeyLoader(yaml.SafeLoader):
+    """SafeLoader that refuses a mapping naming one key twice (PyYAML silently keeps the last)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+class FloatLoader(UniqueKeyLoader):
     """SafeLoader that reads 1e-3 as a float (YAML 1.2), not the string YAML 1.1 makes of it without a dot."""
 
 
@@ -41,7 +54,7 @@ FloatLoader.add_implicit_resolver(
     list("-+0123456789."))
 
 
-def read_yaml(path, what: str = "config", loader=yaml.SafeLoader) -> dict:
+def read_yaml(path, what: str = "config", loader=UniqueKeyLoader) -> dict:
     """Parse one YAML file into a dict; a missing or malformed file is an InputError naming `what` and the file."""
     path = Path(path)
     if not path.is_file():

@@ -10,6 +10,7 @@ from pathlib import Path
 import click
 
 from .engine import GuardError
+from .guards import xi_warning
 from .run import CHECKPOINT, checkpoint_matches, config_digest, run_scene
 from .scene import apply_overrides, build_scene, read_scene_yaml, settled_spec
 
@@ -45,7 +46,10 @@ def _settle_command(scene_file, output, overrides) -> str:
               help="Output directory [results/sim/<scene name>].")
 @click.option("--particles", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Settled positions from `spmrepro settle` (scenes with particles.settled).")
-@click.option("--resume", is_flag=True, help="Continue from OUTPUT/checkpoint.npz.")
+@click.option("--resume", is_flag=True,
+              help="Continue from OUTPUT/checkpoint.npz. The scene may change only its run section: a longer "
+                   "run.t_end continues bit for bit as a run started with that t_end (a run that ended at t_end "
+                   "keeps the checkpoint from before its last, shortened, step).")
 @click.option("--resume-if-unchanged", is_flag=True,
               help="Continue from OUTPUT/checkpoint.npz if the same scene wrote it, else start afresh (the pipeline's "
                    "rerun of a killed job).")
@@ -53,7 +57,11 @@ def _settle_command(scene_file, output, overrides) -> str:
 @_progress_option
 @_set_option
 def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads, progress, overrides):
-    """Run SCENE.yaml to its end; write snapshot.npz, summary.json and checkpoints."""
+    """Run SCENE.yaml to its end; write snapshot.npz, summary.json, status.json and checkpoints.
+
+    Exit 0 when finished; 2 on bad input (one line naming the key or file, nothing written); 3 when a guard
+    stops the run (a NaN or non-positive density/h/energy, a collapsed time step, or the tensile instability:
+    particles clumping), status.json then says what and where and the last good checkpoint stays."""
     cfg = apply_overrides(read_scene_yaml(scene_file), overrides)
     positions = None
     if particles is not None or settled_spec(cfg) is not None:
@@ -61,6 +69,9 @@ def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads
 
         positions = read_settled(particles, cfg, _settle_command(scene_file, particles, overrides))
     scene = build_scene(cfg, positions)
+    warning = xi_warning(scene)
+    if warning:
+        click.echo(f"spmrepro: warning: {warning}", err=True)
     _set_threads(threads)
     output = output or Path("results") / "sim" / scene.name
     if resume_if_unchanged and not resume:

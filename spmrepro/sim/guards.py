@@ -60,3 +60,94 @@ def check(state, adiabatic: bool) -> None:
         values = {0: state.rho, 1: state.h, 2: state.u, 3: state.b, 4: state.psi, 5: state.x, 6: state.v}[problem]
         raise GuardError(f"step {state.step}, t = {state.t:.6g}: particle {i}: {PROBLEMS[problem]} "
                          f"({np.asarray(values[i]).tolist()})")
+
+
+# -- the tensile instability (issue 10, item 11) -------------------------------------------------------
+def xi_min(beta: float) -> float:
+    """The smallest xi with a stable compressible mode at k = pi/dx along B: (1 - beta)/2 for beta < 1, else 0
+    (paper eq 26, spec §5)."""
+    return max(0.0, 0.5 * (1.0 - beta))
+
+
+def conserved_energy(state, physics) -> float:
+    """The energy the particle equations conserve in the absence of dissipation, xi-term and drag:
+    kinetic + magnetic + cleaning + internal, where the isothermal gas's internal energy is
+    sum m c^2 ln rho (du = P/rho^2 drho with P = c^2 rho) and tanh gravity adds its potential
+    sum m g0 s ln cosh(x/s). Dissipation (Riemann or artificial terms, drag, psi damping) only lowers it;
+    the leapfrog's own error is second order in dt and bounded for a stable run.
+    """
+    s, ph = state, physics
+    B = s.B
+    e = 0.5 * float((s.m * (s.v[:, 0] ** 2 + s.v[:, 1] ** 2)).sum())
+    e += 0.5 * float((s.m * (B[:, 0] ** 2 + B[:, 1] ** 2) / s.rho).sum())
+    if ph.eos.adiabatic:
+        e += float((s.m * s.u).sum())
+    else:
+        e += ph.eos.sound_speed ** 2 * float((s.m * np.log(s.rho)).sum())
+    if ph.gravity is not None:
+        g = ph.gravity
+        e += g.g0 * g.scale * float((s.m * np.log(np.cosh(s.x[:, 0] / g.scale))).sum())
+    return e
+
+
+CLUMP_SEPARATION = 0.1   # a near pair: closer than this fraction of the local mean spacing sqrt(m / rho)
+CLUMP_FRACTION = 0.01    # stop once this fraction of the particles is in near pairs
+
+
+def near_pair_separation(state, box, h_fact: float) -> np.ndarray:
+    """Per particle: the distance to its nearest neighbour over the local mean spacing h / h_fact ~ sqrt(m/rho)
+    (minimum image across periodic axes). 1 on a square lattice; ~1/sqrt(C) where a shock compresses by C
+    along one axis; -> 0 where particles pair up."""
+    from scipy.spatial import cKDTree
+
+    from .state import PERIODIC
+
+    length = np.asarray(box.length, dtype=float)
+    periodic = np.array([kind == PERIODIC for kind in box.boundary])
+    x = np.asarray(state.x, dtype=float) - np.asarray(box.lo, dtype=float)
+    x = np.where(periodic, np.mod(x, length), x)
+    size = np.where(periodic, length, 4.0 * length)  # a wall axis: a box so wide that nothing wraps around
+    x = np.where(periodic, x, x + length)
+    distance, _ = cKDTree(x, boxsize=size).query(x, k=2)
+    return distance[:, 1] / (state.h / h_fact)
+
+
+def check_clumping(state, box, h_fact: float) -> None:
+    """Stop on the tensile (pairing) instability: raise GuardError once more than CLUMP_FRACTION of the
+    particles sit closer than CLUMP_SEPARATION mean spacings to a neighbour.
+
+    SPH pressure between neighbours is repulsive, so in a stable run neighbours stay at about the local
+    mean spacing: 1 on the lattice, >= 0.25 behind a 16-fold one-dimensional compression (the beta = 0.1
+    colliding-flow plateau), and a shock front pushes fewer than 1 % of the particles below 0.2 (measured:
+    the 1st percentile stays >= 0.33 in the 64^2 blast wave at xi = 1 and 1/2). Below xi_min the
+    magnetic tension term is attractive at the kernel scale and particles pair up, the separation
+    falling to ~0.01 (xi = 0.3, beta = 0.1 isolated pulse: the 1st percentile goes 0.56 -> 0.06 in 10 steps).
+    """
+    if state.n < 2:
+        return
+    q = near_pair_separation(state, box, h_fact)
+    near = q < CLUMP_SEPARATION
+    if near.mean() > CLUMP_FRACTION:
+        a = int(np.argmin(q))
+        close = state.x[near]
+        raise GuardError(
+            f"step {state.step}, t = {state.t:.6g}: tensile instability: {int(near.sum())} of {state.n} particles "
+            f"({100 * near.mean():.1f} %) are in clumps (a neighbour closer than {CLUMP_SEPARATION:g} of the mean "
+            f"spacing), in x = [{close[:, 0].min():.4g}, {close[:, 0].max():.4g}], y = [{close[:, 1].min():.4g}, "
+            f"{close[:, 1].max():.4g}]; closest pair at particle {a}, x = ({state.x[a, 0]:.4g}, {state.x[a, 1]:.4g})")
+
+
+def xi_warning(scene) -> str | None:
+    """A one-line warning if the scene's xi is below xi_min = (1 - beta)/2 for its smallest initial beta, else None."""
+    ph, s = scene.physics, scene.state
+    if not ph.magnetic:
+        return None
+    B2 = s.B[:, 0] ** 2 + s.B[:, 1] ** 2
+    if not (B2 > 0).any():
+        return None
+    pressure = ph.eos.pressure(s.rho, s.u)
+    beta = float((2.0 * pressure[B2 > 0] / B2[B2 > 0]).min())   # Heaviside-Lorentz: beta = P / (B^2 / 2)
+    if ph.xi >= xi_min(beta):
+        return None
+    return (f"physics.xi = {ph.xi:g} is below xi_min = (1 - beta)/2 = {xi_min(beta):.4g} for beta = {beta:.4g} "
+            "(paper eq 26): expect the tensile instability; the run stops (exit 3) if particles clump")

@@ -7,13 +7,25 @@ Output directory layout:
                   without engine set-up and numba compilation), first and last diagnostics, and why the run
                   ended ("end": t_end | v_max_below | max_steps; "finished" unless max_steps)
   checkpoint.npz  engine state every run.checkpoint_every steps (written atomically: a crash or a
-                  guard stop leaves the last good one); `resume=True` continues from it
+                  guard stop leaves the last good one); `resume=True` continues from it. A run that ends at
+                  run.t_end with a last step shortened to land on t_end keeps the checkpoint from before that
+                  step, so a resume with a longer t_end continues bit for bit as the longer run would
+                  (and a resume with the same t_end retakes that one step, to the same bits)
+  status.json     what the directory holds: {"state": "running" | "finished" | "stopped" | "failed", "message",
+                  "step", "t", "config_digest"}; a run starting (or resuming) into the directory first removes
+                  an earlier snapshot.npz and summary.json (and, starting afresh, the checkpoint), so the
+                  files always describe one run
+
+Before anything is computed: the checkpoint to resume is read and checked against the scene (a truncated,
+foreign or mismatched file is an InputError naming it) and the output directory is made and test-written
+(an unwritable output is an InputError), so neither is found only after the compute.
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import math
+import os
 import time
 import zipfile
 from dataclasses import fields
@@ -24,7 +36,8 @@ import yaml
 
 from ..config import atomic_path
 from ..errors import InputError
-from .engine import Engine, Rates
+from . import guards
+from .engine import Engine, GuardError, Rates
 from .progress import Progress, compiling
 from .scene import Scene
 from .state import State, hl_to_gauss
@@ -32,6 +45,9 @@ from .state import State, hl_to_gauss
 CHECKPOINT = "checkpoint.npz"
 SNAPSHOT = "snapshot.npz"
 SUMMARY = "summary.json"
+STATUS = "status.json"
+DT_FLOOR = 1e-6     # stop when dt falls below this fraction of the first step's dt (item 12 of issue 10)
+CLUMP_EVERY = 10    # steps between the tensile-instability (clumping) checks, see guards.clumping
 
 
 def config_digest(cfg: dict) -> str:
@@ -63,13 +79,39 @@ def checkpoint_matches(path: Path, digest: str) -> bool:
     try:
         with np.load(path) as data:
             return str(data["digest"]) == digest
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         return False
 
 
-def load_checkpoint(path: Path, digest: str) -> tuple[State, Rates, list[dict]]:
+def load_checkpoint(path: Path, digest: str, like: State | None = None) -> tuple[State, Rates, list[dict]]:
+    """State, rates and history of the checkpoint at `path`; an InputError naming the file if it is missing,
+    truncated, not a checkpoint, written by another scene config, or (`like`: the scene's initial state)
+    holds arrays of other shapes."""
     if not path.is_file():
         raise InputError(f"--resume: no checkpoint at {path}")
+    try:
+        state, rates, history = _read_checkpoint(path, digest)
+    except InputError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError, IndexError, EOFError, zipfile.BadZipFile) as err:
+        problem = f"missing {err}" if isinstance(err, KeyError) else f"{type(err).__name__}: {err}"
+        raise InputError(f"--resume: {path} is not a readable checkpoint of spmrepro simulate ({problem}); "
+                         "start afresh without --resume") from None
+    if like is not None:
+        for key, a in like.arrays().items():
+            b = state.arrays().get(key)
+            if b is None or b.shape != a.shape or b.dtype != a.dtype:
+                raise InputError(f"--resume: {path}: state_{key} has shape {None if b is None else b.shape}, "
+                                 f"the scene needs {a.shape}; start afresh without --resume")
+        for f in fields(Rates):
+            r = getattr(rates, f.name)
+            if isinstance(r, np.ndarray) and r.shape[:1] != (like.n,):
+                raise InputError(f"--resume: {path}: rates_{f.name} has shape {r.shape}, the scene has {like.n} "
+                                 "particles; start afresh without --resume")
+    return state, rates, history
+
+
+def _read_checkpoint(path: Path, digest: str):
     with np.load(path) as data:
         if str(data["digest"]) != digest:
             raise InputError(f"--resume: checkpoint {path} was written by a different scene config")
@@ -90,24 +132,82 @@ def _json_safe(d: dict) -> dict:
     return {k: (v if not isinstance(v, float) or np.isfinite(v) else None) for k, v in d.items()}
 
 
+def _prepare_output(output: Path) -> None:
+    """Make `output` and test-write a file in it, before any compute: an unwritable directory (read-only,
+    below a regular file, a regular file itself) is an InputError naming it."""
+    probe = output / f".write-test.{os.getpid()}"
+    try:
+        output.mkdir(parents=True, exist_ok=True)
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as err:
+        raise InputError(f"--output: {output}: cannot write there ({err.strerror or err})") from None
+
+
+def _write_status(output: Path, state: str, message: str, step: int, t: float, digest: str) -> None:
+    with atomic_path(output / STATUS) as tmp:
+        tmp.write_text(json.dumps({"state": state, "message": message, "step": int(step), "t": float(t),
+                                   "config_digest": digest}, indent=2) + "\n")
+
+
+def read_status(output) -> dict | None:
+    """The status.json of a run directory (None if there is none)."""
+    path = Path(output) / STATUS
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def _check_dt(engine: Engine, dt0: float) -> None:
+    """Stop when the time step collapses below DT_FLOOR of the first one (or is not finite): the run could not
+    reach t_end, and a collapse means a particle with a runaway signal speed or acceleration."""
+    dt, s = engine.dt, engine.state
+    if math.isfinite(dt) and dt > DT_FLOOR * dt0:
+        return
+    r = engine.rates
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = int(np.nanargmin(s.h / r.vsig)) if np.isfinite(s.h / r.vsig).any() else 0
+    raise GuardError(f"step {s.step}, t = {s.t:.6g}: time step collapsed to dt = {dt:.3g}, below {DT_FLOOR:g} of "
+                     f"the first step's {dt0:.3g}; smallest h/v_signal at particle {a} at x = "
+                     f"({s.x[a, 0]:.4g}, {s.x[a, 1]:.4g}), v_signal = {r.vsig[a]:.3g}")
+
+
 def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool | None = None) -> dict:
     """Run `scene` to its end (run.t_end, run.stop_when or run.max_steps: summary["end"] says which)
-    writing into `output`; returns the summary dict."""
+    writing into `output`; returns the summary dict. A GuardError (unphysical state, collapsed time step,
+    tensile clumping) leaves status.json saying so and the last good checkpoint."""
     output = Path(output)
     digest = config_digest(scene.config)
     history: list[dict] = []
     rates = None
     if resume:
-        scene.state, rates, history = load_checkpoint(output / CHECKPOINT, digest)
-    output.mkdir(parents=True, exist_ok=True)
+        scene.state, rates, history = load_checkpoint(output / CHECKPOINT, digest, like=scene.state)
+    _prepare_output(output)
+    for name in (SNAPSHOT, SUMMARY) if resume else (SNAPSHOT, SUMMARY, CHECKPOINT):
+        (output / name).unlink(missing_ok=True)   # an earlier run's files: the directory describes this run
+    _write_status(output, "running", "", scene.state.step, scene.state.t, digest)
+    try:
+        summary = _run(scene, output, digest, history, rates, progress)
+    except GuardError as err:
+        _write_status(output, "stopped", f"stopped by a guard: {err}", scene.state.step, scene.state.t, digest)
+        raise
+    except BaseException as err:
+        message = "interrupted" if isinstance(err, KeyboardInterrupt) else f"failed: {type(err).__name__}: {err}"
+        _write_status(output, "failed", message, scene.state.step, scene.state.t, digest)
+        raise
+    _write_status(output, "finished", summary["end"], summary["steps"], summary["t"], digest)
+    return summary
+
+
+def _run(scene: Scene, output: Path, digest: str, history: list[dict], rates, progress) -> dict:
     wall0, cpu0 = time.perf_counter(), time.process_time()
     engine = compiling(scene.physics, lambda: Engine(scene.state, scene.box, scene.physics, rates))
     if not history:
         history.append(engine.diagnostics())
     s, run = engine.state, scene.run
+    dt0 = history[0]["dt"]
     threshold = math.inf if run.v_max_below is None else run.v_max_below
     v_reached = any(d["v_max"] >= threshold for d in history)
     stop = "" if run.v_max_below is None else f" or max|v| < {run.v_max_below:g}"
+    clipped = False
 
     def status():
         now = history[-1]
@@ -117,15 +217,25 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
     loop0 = time.perf_counter()
     with Progress(scene.name, progress) as bar:
         while (end := run.end_reason(s.t, s.step, history[-1]["v_max"], v_reached)) is None:
+            clipped = run.t_end - s.t < engine.dt
+            if clipped:  # the last step, shortened to land on t_end: keep the state a longer run continues from
+                save_checkpoint(output / CHECKPOINT, engine, history, digest)
             engine.step(min(engine.dt, run.t_end - s.t))
             history.append(engine.diagnostics())
             v_reached = v_reached or history[-1]["v_max"] >= threshold
-            if s.step % run.checkpoint_every == 0:
+            if s.step % CLUMP_EVERY == 0:
+                guards.check_clumping(s, scene.box, scene.physics.h_fact)
+            if not clipped:
+                _check_dt(engine, dt0)
+            if s.step % run.checkpoint_every == 0 and not clipped:
                 save_checkpoint(output / CHECKPOINT, engine, history, digest)
             bar.update(s.t / run.t_end, status)
         bar.finish(f"finished ({end}): {status()}")
-    wall, cpu, loop = time.perf_counter() - wall0, time.process_time() - cpu0, time.perf_counter() - loop0
-    save_checkpoint(output / CHECKPOINT, engine, history, digest)
+    loop = time.perf_counter() - loop0
+    guards.check_clumping(s, scene.box, scene.physics.h_fact)
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    if not clipped:
+        save_checkpoint(output / CHECKPOINT, engine, history, digest)
     r = engine.rates
     B = s.B
     _atomic_savez(output / SNAPSHOT, x=s.x, v=s.v, B=hl_to_gauss(B), rho=s.rho, P=r.P, u=s.u, psi=s.psi, h=s.h,

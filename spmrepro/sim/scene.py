@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -216,8 +217,9 @@ def _vector(cfg, key, where, default=None, integer=False):
     value = cfg[key]
     kind = int if integer else (int, float)
     if (not isinstance(value, (list, tuple)) or len(value) != 2
-            or any(isinstance(c, bool) or not isinstance(c, kind) for c in value)):
-        raise InputError(f"{where}{key}: must be a list of two {'integers' if integer else 'numbers'}, got {value!r}")
+            or any(isinstance(c, bool) or not isinstance(c, kind) or not math.isfinite(c) for c in value)):
+        raise InputError(f"{where}{key}: must be a list of two finite {'integers' if integer else 'numbers'}, "
+                         f"got {value!r}")
     return tuple(value)
 
 
@@ -373,7 +375,7 @@ def settled_key(cfg) -> dict | None:
             "count": list(spec[0]), "kernel": _kernel(cfg).name, "h_fact": float(_h_fact(cfg)), "seed": spec[1]}
 
 
-def _positions(cfg, box: Box, positions) -> np.ndarray:
+def _positions(cfg, box: Box, physics: Physics, positions) -> np.ndarray:
     spec = settled_spec(cfg)
     if spec is None:
         if positions is not None:
@@ -381,18 +383,20 @@ def _positions(cfg, box: Box, positions) -> np.ndarray:
         nx, ny = _vector(cfg["particles"], "lattice", "particles.", integer=True)
         if nx < 1 or ny < 1:
             raise InputError(f"particles.lattice: counts must be positive, got {[nx, ny]!r}")
+        _check_memory(nx * ny, physics)
         return lattice_positions(box, (nx, ny))
     if positions is None:
         raise InputError("particles.settled: needs the settled positions: pass --particles FILE "
                          "(made by: spmrepro settle SCENE.yaml --output FILE)")
     (nx, ny), _ = spec
+    _check_memory(nx * ny, physics)
     if np.shape(positions) != (nx * ny, 2):
         raise InputError(f"--particles: {np.shape(positions)[0]} positions, particles.settled.count needs {nx * ny}")
     return np.array(positions, dtype=float)
 
 
 def _initial_state(cfg, box: Box, physics: Physics, positions=None) -> State:
-    x = _positions(cfg, box, positions)
+    x = _positions(cfg, box, physics, positions)
     init = _section(cfg, "initial", SCHEMA["initial"], "")
     rho0 = _number(init, "density", "initial.", 1.0, lo=0, lo_open=True)
     uniform = _gas(init, "initial.", physics, rho0)
@@ -419,7 +423,12 @@ def _initial_state(cfg, box: Box, physics: Physics, positions=None) -> State:
         r0 = _number(disc, "radius", "initial.pressure_disc.", lo=0, lo_open=True)
         p_in = _number(disc, "pressure", "initial.pressure_disc.", lo=0, lo_open=True)
         centre = np.array(_vector(disc, "centre", "initial.pressure_disc.", (0.0, 0.0)), dtype=float)
+        if not all(lo <= c <= hi for c, lo, hi in zip(centre, box.lo, box.hi)):
+            raise InputError(f"initial.pressure_disc.centre: {centre.tolist()} is outside the box "
+                             f"[{box.lo[0]:g}, {box.hi[0]:g}] x [{box.lo[1]:g}, {box.hi[1]:g}]")
         inside = ((state.x - centre) ** 2).sum(axis=1) < r0 * r0
+        if not inside.any():
+            raise InputError(f"initial.pressure_disc.radius: {r0:g} holds no particle (disc at {centre.tolist()})")
         state.u[inside] = p_in / ((physics.eos.gamma - 1.0) * rho0)
     wave = _optional_section(init, "plane_wave", SCHEMA["initial"]["plane_wave"], "initial.")
     if wave is not None:
@@ -445,6 +454,44 @@ def _initial_state(cfg, box: Box, physics: Physics, positions=None) -> State:
     return state
 
 
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9._+-]*")
+
+
+def _name(cfg) -> str:
+    """The scene's name: one path component (it names results/sim/<name>), so no '/', '..' or leading dot."""
+    name = cfg.get("name", "scene")
+    if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name) or ".." in name:
+        raise InputError(f"name: must be letters, digits and . _ + - (one directory name, not a path), got {name!r}")
+    return name
+
+
+def _check_memory(n: int, physics: Physics) -> None:
+    """Refuse a lattice whose run would not fit in the memory available now (MemAvailable).
+
+    The estimate counts what the engine holds per particle: the padded neighbour rows (int32 index and
+    float64 kernel slope, pi (R h_fact skin)^2 neighbours + 1/4 headroom) and about 2 kB of per-particle
+    tables (state, pair-loop table, accumulators, gradients, ghosts). Measured at 128^2 (truncated
+    Gaussian): the estimate is 1.3x the resident growth over the interpreter's own.
+    """
+    neighbours = math.pi * (physics.kernel.support * physics.h_fact * physics.search_skin) ** 2
+    need = n * (12.0 * 1.25 * neighbours + 2000.0)
+    available = _available_memory()
+    if available is not None and need > available:
+        raise InputError(f"particles: {n} particles need about {need / 2**30:.3g} GiB, only {available / 2**30:.3g} "
+                         "GiB of memory is available; use a smaller particles.lattice/count")
+
+
+def _available_memory() -> float | None:
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    return None
+
+
 def build_scene(cfg: dict, positions: np.ndarray | None = None) -> Scene:
     """Validate a parsed scene config and build everything a run needs.
 
@@ -453,6 +500,7 @@ def build_scene(cfg: dict, positions: np.ndarray | None = None) -> Scene:
     unknown = sorted(set(cfg) - set(SCHEMA))
     if unknown:
         raise InputError(f"{unknown[0]}: unknown key (scene keys: {', '.join(sorted(SCHEMA))})")
+    name = _name(cfg)
     run_cfg = _section(cfg, "run", SCHEMA["run"], "")
     stop = _optional_section(run_cfg, "stop_when", SCHEMA["run"]["stop_when"], "run.")
     run = RunSettings(
@@ -465,9 +513,6 @@ def build_scene(cfg: dict, positions: np.ndarray | None = None) -> Scene:
     physics = _physics(cfg, run_cfg)
     box = _box(cfg)
     state = _initial_state(cfg, box, physics, positions)
-    name = cfg.get("name", "scene")
-    if not isinstance(name, str) or not name:
-        raise InputError(f"name: must be a non-empty string, got {name!r}")
     return Scene(name, box, state, physics, run, cfg)
 
 
