@@ -83,10 +83,11 @@ def checkpoint_matches(path: Path, digest: str) -> bool:
         return False
 
 
-def load_checkpoint(path: Path, digest: str, like: State | None = None) -> tuple[State, Rates, list[dict]]:
+def load_checkpoint(path: Path, digest: str, like: State | None = None,
+                    needs: tuple[str, ...] = ()) -> tuple[State, Rates, list[dict]]:
     """State, rates and history of the checkpoint at `path`; an InputError naming the file if it is missing,
-    truncated, not a checkpoint, written by another scene config, or (`like`: the scene's initial state)
-    holds arrays of other shapes."""
+    truncated, not a checkpoint, written by another scene config, or (`like`: the scene's initial state;
+    `needs`: the optional rates its effects use) holds other arrays."""
     if not path.is_file():
         raise InputError(f"--resume: no checkpoint at {path}")
     try:
@@ -103,6 +104,9 @@ def load_checkpoint(path: Path, digest: str, like: State | None = None) -> tuple
             if b is None or b.shape != a.shape or b.dtype != a.dtype:
                 raise InputError(f"--resume: {path}: state_{key} has shape {None if b is None else b.shape}, "
                                  f"the scene needs {a.shape}; start afresh without --resume")
+        for name in ("dv", "div_v", "vsig", "P", *needs):
+            if getattr(rates, name) is None:
+                raise InputError(f"--resume: {path}: rates_{name} is missing; start afresh without --resume")
         for f in fields(Rates):
             r = getattr(rates, f.name)
             if isinstance(r, np.ndarray) and r.shape[:1] != (like.n,):
@@ -179,7 +183,9 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
     history: list[dict] = []
     rates = None
     if resume:
-        scene.state, rates, history = load_checkpoint(output / CHECKPOINT, digest, like=scene.state)
+        fx = scene.physics.effects
+        needs = ("db", "div_B") * fx.magnetic + ("du",) * fx.adiabatic + ("dpsi",) * fx.cleaning
+        scene.state, rates, history = load_checkpoint(output / CHECKPOINT, digest, like=scene.state, needs=needs)
     _prepare_output(output)
     for name in (SNAPSHOT, SUMMARY) if resume else (SNAPSHOT, SUMMARY, CHECKPOINT):
         (output / name).unlink(missing_ok=True)   # an earlier run's files: the directory describes this run

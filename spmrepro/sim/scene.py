@@ -469,12 +469,12 @@ def _check_memory(n: int, physics: Physics) -> None:
     """Refuse a lattice whose run would not fit in the memory available now (MemAvailable).
 
     The estimate counts what the engine holds per particle: the padded neighbour rows (int32 index and
-    float64 kernel slope, pi (R h_fact skin)^2 neighbours + 1/4 headroom) and about 2 kB of per-particle
-    tables (state, pair-loop table, accumulators, gradients, ghosts). Measured at 128^2 (truncated
-    Gaussian): the estimate is 1.3x the resident growth over the interpreter's own.
+    float64 kernel slope, 12 bytes a slot, pi (R h_fact skin)^2 neighbours + 1/4 headroom) and ~800 bytes
+    of tables (pair table, two steps' rates, state, accumulators, gradients, ghosts). For the 512^2 GSPM
+    blast (truncated Gaussian, h_fact 1.2) that is 1530 bytes, against 1322 measured (README, bench/memory.py).
     """
     neighbours = math.pi * (physics.kernel.support * physics.h_fact * physics.search_skin) ** 2
-    need = n * (12.0 * 1.25 * neighbours + 2000.0)
+    need = n * (12.0 * 1.25 * neighbours + 800.0)
     available = _available_memory()
     if available is not None and need > available:
         raise InputError(f"particles: {n} particles need about {need / 2**30:.3g} GiB, only {available / 2**30:.3g} "
