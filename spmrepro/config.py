@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import difflib
 import importlib.resources
 import os
 import re
@@ -96,8 +97,11 @@ def _message(error: jsonschema.ValidationError, prefix: str) -> str:
         missing = [k for k in error.validator_value if k not in error.instance]
         return f"{_key(path + missing[:1])}: missing required key"
     if error.validator == "additionalProperties":
-        extra = sorted(set(error.instance) - set(error.schema.get("properties", {})))
-        return f"{_key(path + extra[:1])}: unknown key"
+        known = sorted(error.schema.get("properties", {}))
+        extra = sorted(set(error.instance) - set(known))
+        guess = difflib.get_close_matches(str(extra[0]), known, n=1) if extra else []
+        hint = f" (did you mean {guess[0]}?)" if guess else f" (known: {', '.join(known)})" if len(known) <= 12 else ""
+        return f"{_key(path + extra[:1])}: unknown key{hint}"
     if error.validator == "enum":
         return f"{_key(path)}: {error.instance!r} is not one of {', '.join(map(str, error.validator_value))}"
     return f"{_key(path)}: {error.message}"
@@ -112,9 +116,18 @@ def _validate(instance, schema: dict, where: str = "", prefix: str = ""):
 
 
 def validate_config(config: dict, what: str = "config") -> dict:
-    """Check a whole (merged) config against the schema; return it unchanged."""
+    """Check a whole (merged) config against the schema, then what a schema cannot say; return it unchanged."""
     _validate(config, load_schema(), where=what)
+    for name, job in config.get("linear", {}).items():
+        _check_ranges(job, f"linear.{name}", what)
     return config
+
+
+def _check_ranges(job: dict, prefix: str, what: str = "") -> None:
+    """Relations between a job's keys: beta_min <= beta_max."""
+    if "beta_min" in job and "beta_max" in job and job["beta_min"] > job["beta_max"]:
+        raise InputError(f"{what + ': ' if what else ''}{prefix}.beta_min: {job['beta_min']!r} is greater than "
+                         f"beta_max {job['beta_max']!r}")
 
 
 def load_config(path=DEFAULT_CONFIG, overrides=()) -> dict:
@@ -136,6 +149,7 @@ def validate_job(spec: dict, name: str = "job") -> dict:
     sub = dict(schema["$defs"][kind])
     sub["$defs"] = schema["$defs"]
     _validate(spec, sub, prefix=name)
+    _check_ranges(spec, name)
     return spec
 
 

@@ -229,7 +229,7 @@ $defs:
       beta: {$ref: "#/$defs/positive"}
       xi: {type: array, minItems: 1, items: {$ref: "#/$defs/xi"}}
       theta: {type: array, minItems: 1, items: {type: number, minimum: 0, maximum: 1.5707963267948966}}
-      k_min: {type: number, exclusiveMinimum: 0, maximum: 1}
+      k_min: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       n_k: {$ref: "#/$defs/count"}
       formulation: {$ref: "#/$defs/formulation"}
       norm: {$ref: "#/$defs/norm"}
@@ -248,7 +248,7 @@ $defs:
       beta_min: {$ref: "#/$defs/positive"}
       beta_max: {$ref: "#/$defs/positive"}
       n_beta: {$ref: "#/$defs/count"}
-      k_min: {type: number, exclusiveMinimum: 0, maximum: 1}
+      k_min: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       n_k: {$ref: "#/$defs/count"}
       formulation: {$ref: "#/$defs/formulation"}
       norm: {$ref: "#/$defs/norm"}

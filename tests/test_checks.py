@@ -47,9 +47,14 @@ def small_reference(tmp_path):
     return path, pick
 
 
+def only(entries):
+    return [arg for e in entries for arg in ("--only", e["id"])]
+
+
 def test_check_passes_on_unperturbed_subset(small_reference):
-    path, _ = small_reference
-    assert run(["check", "--reference", str(path)]).exit_code == 0
+    path, pick = small_reference
+    result = run(["check", "--reference", str(path), *only(pick)])
+    assert result.exit_code == 0, result.output
 
 
 def test_check_fails_listing_every_perturbed_number(small_reference, tmp_path):
@@ -59,7 +64,7 @@ def test_check_fails_listing_every_perturbed_number(small_reference, tmp_path):
     perturbed[2]["value"] += 1e-3
     path.write_text(json.dumps({"entries": perturbed}))
     report = tmp_path / "report.json"
-    result = run(["check", "--reference", str(path), "--report", str(report)])
+    result = run(["check", "--reference", str(path), "--report", str(report), *only(pick)])
     assert result.exit_code == 1
     misses = [line for line in result.output.splitlines() if line.startswith("MISS")]
     assert len(misses) == 2

@@ -54,9 +54,19 @@ def update_experiments_command(data, output):
 @click.option("--experiments-reference", default="results/reference/experiments.json", show_default=True,
               type=click.Path(dir_okay=False))
 @click.option("--report", default=None, type=click.Path(dir_okay=False), help="Also write a JSON summary here (on success).")
-def check_command(reference_path, experiment_data, experiments_reference, report):
-    """Recompute every stored reference number; exit 1 listing each miss (id, stored, now, tolerance)."""
-    misses, n = ref.check(ref.read_reference(reference_path))
+@click.option("--config", "config_path", default="config/config.yaml", show_default=True, type=click.Path(dir_okay=False),
+              help="The pipeline config whose linear jobs the reference numbers belong to (it says which are expected).")
+@click.option("--only", multiple=True, metavar="TEXT",
+              help="Check only the expected numbers whose id contains TEXT (repeatable); the file must hold them.")
+def check_command(reference_path, experiment_data, experiments_reference, report, config_path, only):
+    """Recompute every stored reference number; exit 1 listing each miss (id, stored, now, tolerance).
+
+    Which numbers are expected and their tolerances come from the code and --config: a file missing an entry,
+    holding an extra one, or with an edited tolerance, parameter or non-number value is refused (exit 2)."""
+    from ..config import load_config
+
+    entries = ref.validate(ref.read_reference(reference_path), load_config(config_path), reference_path, only)
+    misses, n = ref.check(entries)
     if experiment_data:
         from . import experiment_reference as xref
 

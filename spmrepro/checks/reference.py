@@ -6,12 +6,20 @@ a few |k| and the refined mode exchange of Fig 6, a few beta of Fig 7, every xi_
 value with the parameters that produce it and a tolerance.
 `check` recomputes every value straight from the solver (no data files needed) and lists each miss.
 Values are omega^2 (finite even where a mode is unstable) or derived speeds/thresholds.
+
+What is checked, and how closely, comes from the code and the config, not from the file (issue 10, item 9):
+`expected_entries(config)` runs the same pickers on the axes the config's jobs imply, so every id and its
+parameters are known before the file is read; TOLERANCES holds each kind's tolerance. `validate` refuses
+(InputError, naming the file and the entry) a file that lacks an expected entry, holds one the config does
+not imply, changes its parameters or tolerance, or stores a value that is not a number.
 """
 from __future__ import annotations
 
 import contextlib
 import json
+import math
 import sys
+import warnings
 from pathlib import Path
 
 import click
@@ -113,6 +121,11 @@ def _stability_points(scan, figure):
     return out
 
 
+TOLERANCES = {  # kind -> (rtol, atol): the only tolerances `check` uses
+    "point": (RTOL, ATOL), "map_peak": (DERIVED_RTOL, ATOL), "slow_peak": (PEAK_RTOL, ATOL),
+    "exchange": (EXCHANGE_RTOL, ATOL), "beta_max": (DERIVED_RTOL, ATOL), "xi_min": (DERIVED_RTOL, 1e-11),
+}
+
 PICKERS = {
     "angle_xi1": (_angle_points, "Figs 1, 2"), "angle_xi_half": (_angle_points, "Fig 3"),
     "map_standard": (_map_points, "Figs 4, 5"), "map_morris": (_map_points, "Fig 12"),
@@ -136,6 +149,111 @@ def build_reference(data_dir) -> dict:
         sources[job] = scan.spec
     return {"about": "Reference numbers of spmrepro's linear analysis; written by `spmrepro reference update`, "
                      "checked by `spmrepro check`. Do not edit by hand.", "sources": sources, "entries": entries}
+
+
+class _Axes:
+    """A stand-in for a job's data file holding only its axes (from the spec, as the scans make them) and
+    NaN for every value: the pickers run on it give every id and parameter set, but no refined slow peak."""
+
+    def __init__(self, name: str, spec: dict):
+        from ..linear.scans import grid_axis
+
+        self.name, self.spec = name, spec
+        kind = spec["kind"]
+        self.axes = {}
+        if kind == "angle":
+            self.axes["theta"] = np.linspace(0.0, np.pi / 2, spec["n_theta"])
+        elif kind == "map":
+            self.axes.update(kx=grid_axis(spec["n_grid"]), ky=grid_axis(spec["n_grid"]), xi=np.array(spec["xi"], float))
+        elif kind == "line":
+            self.axes.update(k=np.linspace(spec["k_min"], 1.0, spec["n_k"]), xi=np.array(spec["xi"], float),
+                             theta=np.array(spec["theta"], float))
+        elif kind == "beta":
+            self.axes["beta"] = np.geomspace(spec["beta_min"], spec["beta_max"], spec["n_beta"])
+
+    def __getitem__(self, key):
+        return self.axes[key] if key in self.axes else _NaN()
+
+
+class _NaN:
+    def __getitem__(self, index):
+        return self
+
+    def __float__(self):
+        return math.nan
+
+    def __array__(self, dtype=None, copy=None):
+        return np.array(np.nan)
+
+
+def expected_entries(config: dict) -> list[dict]:
+    """Every entry (id, figure, params, tolerance; no value) the config's linear jobs imply, except the refined slow
+    peaks, which exist where the map has a finite one (see `validate`)."""
+    out = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        for job, (picker, figure) in PICKERS.items():
+            if job not in config.get("linear", {}):
+                raise InputError(f"config: linear.{job}: missing (the reference numbers need every job of {', '.join(PICKERS)})")
+            for entry in picker(_Axes(job, config["linear"][job]), figure):
+                if entry["params"]["kind"] == "slow_peak":
+                    continue
+                rtol, atol = TOLERANCES[entry["params"]["kind"]]
+                out.append({**entry, "rtol": rtol, "atol": atol})
+    return out
+
+
+def _optional_slow_peaks(config: dict) -> set[str]:
+    return {f"{job}/xi{xi:g}/slow_peak_refined" for job, (picker, _) in PICKERS.items() if picker is _map_points
+            for xi in config["linear"][job]["xi"]}
+
+
+def validate(reference: dict, config: dict, path="reference", only=()) -> list[dict]:
+    """The file's entries, checked against what the code and config imply; returns those to recompute
+    (`only`: the expected ids containing one of these strings; the file must hold each of those)."""
+    expected = {e["id"]: e for e in expected_entries(config)}
+    optional = _optional_slow_peaks(config)
+    entries = reference["entries"]
+    if not isinstance(entries, list) or not all(isinstance(e, dict) and "id" in e for e in entries):
+        raise InputError(f"reference: {path}: entries must be a list of entries with ids")
+    stored = {e["id"]: e for e in entries}
+    if only:
+        wanted = [i for i in expected if any(o in i for o in only)] + [i for i in optional if any(o in i for o in only)]
+        if not wanted:
+            raise InputError(f"--only: {', '.join(only)} selects no reference number the config implies")
+        expected = {i: e for i, e in expected.items() if i in wanted}
+        optional = {i for i in optional if i in wanted}
+        stored = {i: e for i, e in stored.items() if i in wanted}
+    missing = [i for i in expected if i not in stored]
+    if missing:
+        raise InputError(f"reference: {path}: {len(missing)} of the {len(expected)} entries the config implies are missing, "
+                         f"first {missing[0]} (rebuild with `spmrepro reference update`)")
+    extra = [i for i in stored if i not in expected and i not in optional]
+    if extra:
+        raise InputError(f"reference: {path}: entry {extra[0]} is not one the config implies")
+    for rid, e in stored.items():
+        value = e.get("value")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError(f"reference: {path}: entry {rid}: value {value!r} is not a number")
+        kind = e.get("params", {}).get("kind") if isinstance(e.get("params"), dict) else None
+        if rid in expected and e.get("params") != expected[rid]["params"]:
+            raise InputError(f"reference: {path}: entry {rid}: params differ from those the config implies")
+        if kind not in TOLERANCES:
+            raise InputError(f"reference: {path}: entry {rid}: unknown kind {kind!r}")
+        if (e.get("rtol"), e.get("atol")) != TOLERANCES[kind]:
+            raise InputError(f"reference: {path}: entry {rid}: tolerance rtol {e.get('rtol')!r}, atol {e.get('atol')!r} "
+                             f"differs from the code's {TOLERANCES[kind]} (spmrepro/checks/reference.py)")
+    absent_peaks = sorted(optional - set(stored))
+    return [stored[i] for i in stored] + [{"id": i, "params": _slow_peak_params(config, i), "value": math.nan,
+                                           "rtol": PEAK_RTOL, "atol": ATOL, "absent": True} for i in absent_peaks]
+
+
+def _slow_peak_params(config: dict, rid: str) -> dict:
+    """Parameters of a refined slow peak the file does not store: `check` then requires the map to have none."""
+    job, xi_text = rid.split("/")[:2]
+    spec = config["linear"][job]
+    xi = next(x for x in spec["xi"] if f"xi{x:g}" == xi_text)
+    return {**{k: v for k, v in spec.items() if k != "xi"}, "kind": "slow_peak", "xi": float(xi)}
 
 
 def evaluate(params: dict) -> float:
@@ -185,18 +303,20 @@ def is_miss(stored: float, now: float, rtol: float, atol: float) -> bool:
     return abs(now - stored) > atol + rtol * abs(stored)
 
 
-def check(reference: dict, progress: bool = True) -> tuple[list[dict], int]:
-    """Recompute every entry; return (misses, number checked). A miss has id, stored, now, tolerance."""
+def check(entries: list[dict], progress: bool = True) -> tuple[list[dict], int]:
+    """Recompute every entry (from `validate`); return (misses, number checked). A miss has id, stored, now,
+    tolerance; the tolerance is the code's for the entry's kind."""
     misses = []
-    entries = reference["entries"]
     show = progress and sys.stderr.isatty()
     with (click.progressbar(entries, label="checking reference numbers", file=sys.stderr) if show
           else contextlib.nullcontext(entries)) as bar:
         for entry in bar:
             now = evaluate(entry["params"])
-            if is_miss(entry["value"], now, entry["rtol"], entry["atol"]):
-                misses.append({"id": entry["id"], "stored": entry["value"], "now": now,
-                               "tolerance": f"atol {entry['atol']:g} + rtol {entry['rtol']:g}"})
+            rtol, atol = TOLERANCES[entry["params"]["kind"]]
+            if is_miss(float(entry["value"]), now, rtol, atol):
+                stored = "absent (so none expected)" if entry.get("absent") else entry["value"]
+                misses.append({"id": entry["id"], "stored": stored, "now": now,
+                               "tolerance": f"atol {atol:g} + rtol {rtol:g}"})
     return misses, len(entries)
 
 

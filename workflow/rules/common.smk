@@ -17,12 +17,15 @@ import os
 import sys
 from pathlib import Path
 
-from snakemake.utils import validate
-
 import spmrepro.config
+from spmrepro.errors import InputError
 
 # The schema ships inside the package (spmrepro/config.schema.yaml), so `spmrepro` finds it when installed.
-validate(config, str(spmrepro.config.SCHEMA))
+# spmrepro's validator, not snakemake's: one line naming the key path first (with a "did you mean" for a typo).
+try:
+    spmrepro.config.validate_config(config)
+except InputError as err:
+    sys.exit(f"spmrepro: error: {err}")
 
 # Rules call `spmrepro`: put the console script next to the Python running snakemake first on PATH,
 # so `.venv/bin/snakemake` works without activating the venv.
