@@ -217,9 +217,10 @@ def _vector(cfg, key, where, default=None, integer=False):
     value = cfg[key]
     kind = int if integer else (int, float)
     if (not isinstance(value, (list, tuple)) or len(value) != 2
-            or any(isinstance(c, bool) or not isinstance(c, kind) or not math.isfinite(c) for c in value)):
-        raise InputError(f"{where}{key}: must be a list of two finite {'integers' if integer else 'numbers'}, "
-                         f"got {value!r}")
+            or any(isinstance(c, bool) or not isinstance(c, kind) for c in value)):
+        raise InputError(f"{where}{key}: must be a list of two {'integers' if integer else 'numbers'}, got {value!r}")
+    if not all(math.isfinite(c) for c in value):
+        raise InputError(f"{where}{key}: must be finite, got {value!r}")
     return tuple(value)
 
 

@@ -3,17 +3,7 @@ import copy
 
 import yaml
 
-TINY = {
-    "name": "tiny-box",
-    "kernel": "truncated-gaussian",
-    "box": {"lo": [-0.5, -0.5], "hi": [0.5, 0.5], "boundary": ["periodic", "periodic"]},
-    "particles": {"lattice": [12, 12]},
-    "physics": {"eos": {"kind": "adiabatic", "gamma": 1.4}, "stress": "riemann", "xi": 1.0,
-                "cleaning": {"sigma": 0.3}},
-    "initial": {"density": 1.0, "pressure": 1.0, "magnetic_field": {"beta": 0.5},
-                "pressure_disc": {"radius": 0.2, "pressure": 5.0}},
-    "run": {"t_end": 1.0, "max_steps": 12, "checkpoint_every": 4},
-}
+from test_sim_cli import SCENE as TINY  # tests/ is on sys.path: the tiny 12^2 adiabatic blast of the CLI tests
 
 
 def scene(base=TINY, **changes):
