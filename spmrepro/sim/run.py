@@ -193,10 +193,10 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
     try:
         summary = _run(scene, output, digest, history, rates, progress)
     except GuardError as err:
-        _write_status(output, "stopped", f"stopped by a guard: {err}", scene.state.step, scene.state.t, digest)
+        _write_status(output, "stopped", str(err), scene.state.step, scene.state.t, digest)
         raise
     except BaseException as err:
-        message = "interrupted" if isinstance(err, KeyboardInterrupt) else f"failed: {type(err).__name__}: {err}"
+        message = "interrupted" if isinstance(err, KeyboardInterrupt) else f"{type(err).__name__}: {err}"
         _write_status(output, "failed", message, scene.state.step, scene.state.t, digest)
         raise
     _write_status(output, "finished", summary["end"], summary["steps"], summary["t"], digest)

@@ -64,7 +64,7 @@ def test_crash_over_a_finished_run(tmp_path, record, monkeypatch):
     outcome = simulate(write(tmp_path, scene(physics__xi=0.5), "other.yaml"), "-o", out)
     status = read_status(out)
     record(7, outcome, "crash (an exception at step 6) into the directory of a finished run",
-           f"exit {outcome.exit_code}; status {status['state']}: {status['message']}; "
+           f"exit {outcome.exit_code} (the traceback of an unexpected error); status.json {status['state']}: {status['message']}; "
            f"checkpoint at step {int(arrays(out / 'checkpoint.npz')['step'])}")
     assert status["state"] == "failed" and "simulated crash" in status["message"]
     assert not (out / "snapshot.npz").exists() and not (out / "summary.json").exists()
@@ -170,7 +170,7 @@ def test_huge_pressure_contrast(tmp_path, record, pressure):
     status = read_status(out)
     record(12, outcome, f"pressure disc {pressure:g} in P = 1 (tiny box)")
     assert outcome.exit_code == 3 and outcome.stderr.count("\n") == 1 and "step" in outcome.stderr
-    assert status["state"] == "stopped" and status["message"].startswith("stopped by a guard: step")
+    assert status["state"] == "stopped" and status["message"].startswith("step 1")
 
 
 @pytest.mark.stress_quick
@@ -236,13 +236,17 @@ COLLIDE = {
 
 @pytest.mark.stress_full
 def test_colliding_flows_beta_1e_3(tmp_path, record):
-    """Colliding flows (Mach 3.75 each way, field along the flow) at beta = 1e-3, a lattice 288 x 8, to t = 0.05:
-    exit 0 (no guard: positive density, no clumping, steady dt) and a compressed layer at the centre."""
+    """Colliding flows (v = +-3.75 c, field along the flow) at beta = 1e-3, a lattice 288 x 8, to t = 0.05: exit 0
+    (no guard: positive density, no clumping, steady dt) and a compressed layer bounded by the jump: a field along
+    the flow leaves the isothermal shock as in hydrodynamics, sqrt(X) - 1/sqrt(X) = v/c, X = 14.6; the layer may
+    not overshoot it by more than half (noise), and must be compressed at least twofold (the layer has formed)."""
     out = tmp_path / "out"
     outcome = simulate(write(tmp_path, COLLIDE), "-o", out, "--threads", "2")
     snap = arrays(out / "snapshot.npz")
-    centre = np.abs(snap["x"][:, 0]) < 0.05
+    v = 3.75
+    jump = ((v + np.sqrt(v * v + 4.0)) / 2.0) ** 2
     record(13, outcome, "colliding flows, beta = 1e-3, 288 x 8 lattice, t = 0.05",
-           f"exit {outcome.exit_code}; central density {snap['rho'][centre].mean():.3g}, min rho {snap['rho'].min():.3g}")
+           f"exit {outcome.exit_code}; max rho {snap['rho'].max():.3g} (isothermal jump {jump:.3g}), "
+           f"min rho {snap['rho'].min():.3g}")
     assert outcome.exit_code == 0, outcome.stderr
-    assert snap["rho"][centre].mean() > 4.0 and snap["rho"].min() > 0
+    assert snap["rho"].min() > 0 and 2.0 < snap["rho"].max() < 1.5 * jump
