@@ -9,7 +9,8 @@ Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
 
 The sums also leave the kernel slope f'(r_ab/h_a) of every neighbour at the final h_a in `d1`
 (the row layout of the neighbour list), so the gradient and force loops reuse it instead of
-re-evaluating the kernel (for the Gaussians: an exp per pair side).
+re-evaluating the kernel (for the Gaussians: an exp per pair side). The distances r_ab do not change
+while h_a is iterated, so each row's are computed once into a scratch row (bit-identical sums).
 """
 from __future__ import annotations
 
@@ -28,23 +29,32 @@ JIT = dict(cache=True, error_model="numpy")
 PAIR_JIT = dict(JIT, parallel=True, fastmath={"contract", "arcp"})
 MAX_ITERATIONS = 60
 NEWTON_ITERATIONS = 10  # then bisection only
+SOLVE_CHUNKS = 256  # blocks of consecutive particles sharing one scratch row (static schedule, any thread count)
 
 CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
 
 
 @numba.njit(inline="always")
-def _sums(a, h, x, m, count, nbr, kid, cnorm, d1):
+def _distances(a, x, count, nbr, r):
+    """r[k] = |x_a - x_b| for the neighbours b = nbr[a, k] (fixed while h_a is iterated)."""
+    for k in range(count[a]):
+        b = nbr[a, k]
+        dx = x[a, 0] - x[b, 0]
+        dy = x[a, 1] - x[b, 1]
+        r[k] = math.sqrt(dx * dx + dy * dy)
+
+
+@numba.njit(inline="always")
+def _sums(a, h, r, m, count, nbr, kid, cnorm, d1):
     """rho(h) and d rho/dh for particle a at smoothing length h; d1[a, k] = f'(r_ab / h)."""
     inv_h = 1.0 / h
     w = m[a] * shape(kid, 0.0)
     dw = m[a] * shape_dh(kid, 0.0, 2)
     for k in range(count[a]):
-        b = nbr[a, k]
-        dx = x[a, 0] - x[b, 0]
-        dy = x[a, 1] - x[b, 1]
-        s = math.sqrt(dx * dx + dy * dy) * inv_h
-        w += m[b] * shape(kid, s)
-        dw += m[b] * shape_dh(kid, s, 2)
+        s = r[k] * inv_h
+        mb = m[nbr[a, k]]
+        w += mb * shape(kid, s)
+        dw += mb * shape_dh(kid, s, 2)
         d1[a, k] = shape_d1(kid, s)
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
@@ -59,43 +69,46 @@ def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, vari
     the kernel slopes at the returned h (see the module docstring).
     """
     iterations = np.zeros(n_real, dtype=np.int64)
-    for a in prange(n_real):
-        if not variable_h:
-            rho[a], _ = _sums(a, h[a], x, m, count, nbr, kid, cnorm, d1)
-            omega[a] = 1.0
-            status[a] = CONVERGED
-            continue
-        target = m[a] * h_fact * h_fact
-        ha = min(h[a], hs[a])
-        lo = 0.0
-        hi = hs[a]
-        hi_tried = False
-        status[a] = NOT_CONVERGED
-        for it in range(MAX_ITERATIONS):
-            r, drdh = _sums(a, ha, x, m, count, nbr, kid, cnorm, d1)
-            iterations[a] = it + 1
-            f = target / (ha * ha) - r
-            if f > 0.0:
-                lo = ha
-                if ha >= hs[a]:
-                    status[a] = NEEDS_WIDER_SEARCH
-                    break
-            else:
-                hi = ha
-                hi_tried = True
-            om = 1.0 + ha * drdh / (2.0 * r)
-            fprime = -2.0 * target / (ha * ha * ha) - drdh
-            step = -f / fprime if fprime < 0.0 else 0.0
-            if om > 0.0 and fprime < 0.0 and (abs(step) < tol * ha or hi - lo < tol * ha):
-                rho[a] = r
-                omega[a] = om
-                h[a] = ha
+    for chunk in prange(SOLVE_CHUNKS):
+        r = np.empty(nbr.shape[1])  # |x_a - x_b| of a row, reused by the chunk's particles
+        for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
+            _distances(a, x, count, nbr, r)
+            if not variable_h:
+                rho[a], _ = _sums(a, h[a], r, m, count, nbr, kid, cnorm, d1)
+                omega[a] = 1.0
                 status[a] = CONVERGED
-                break
-            trial = ha + step
-            if om <= 0.0 or fprime >= 0.0 or not (lo < trial < hi) or it >= NEWTON_ITERATIONS:
-                trial = hs[a] if (not hi_tried and trial >= hi) else 0.5 * (lo + hi)
-            ha = trial
-        if status[a] != CONVERGED:
-            h[a] = ha
+                continue
+            target = m[a] * h_fact * h_fact
+            ha = min(h[a], hs[a])
+            lo = 0.0
+            hi = hs[a]
+            hi_tried = False
+            status[a] = NOT_CONVERGED
+            for it in range(MAX_ITERATIONS):
+                rh, drdh = _sums(a, ha, r, m, count, nbr, kid, cnorm, d1)
+                iterations[a] = it + 1
+                f = target / (ha * ha) - rh
+                if f > 0.0:
+                    lo = ha
+                    if ha >= hs[a]:
+                        status[a] = NEEDS_WIDER_SEARCH
+                        break
+                else:
+                    hi = ha
+                    hi_tried = True
+                om = 1.0 + ha * drdh / (2.0 * rh)
+                fprime = -2.0 * target / (ha * ha * ha) - drdh
+                step = -f / fprime if fprime < 0.0 else 0.0
+                if om > 0.0 and fprime < 0.0 and (abs(step) < tol * ha or hi - lo < tol * ha):
+                    rho[a] = rh
+                    omega[a] = om
+                    h[a] = ha
+                    status[a] = CONVERGED
+                    break
+                trial = ha + step
+                if om <= 0.0 or fprime >= 0.0 or not (lo < trial < hi) or it >= NEWTON_ITERATIONS:
+                    trial = hs[a] if (not hi_tried and trial >= hi) else 0.5 * (lo + hi)
+                ha = trial
+            if status[a] != CONVERGED:
+                h[a] = ha
     return iterations.max() if n_real > 0 else 0
