@@ -9,7 +9,6 @@ After every step the guards stop the run on a NaN or a non-positive density, h o
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,7 +16,7 @@ import numpy as np
 from ..errors import InputError
 from ..kernels import Kernel, get_kernel
 from . import density as _density
-from . import guards
+from . import guards, leapfrog
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .forces import N_GRAD, STRESS_KINDS, reflect_gradients
 from .guards import GuardError
@@ -120,6 +119,8 @@ class Engine:
         self._acc = np.empty((0, self._loop.N_ACC))  # the half-pair accumulator, reused while N holds
         self._neighbours = None
         self._d1 = None  # kernel slopes f'(r_ab/h_a) in neighbour-row layout, from the density solve
+        self._old = None  # v, b, u, psi at the start of a step (the corrector's base), reused
+        self._buffers = {}
         box.wrap(state.x)
         self.rates = self.evaluate() if rates is None else rates
         self.dt = self.timestep(self.rates)
@@ -133,7 +134,8 @@ class Engine:
             ghosts = make_ghosts(s.x, self.box, self.radius * float(hs.max()))
             parent = np.concatenate([np.arange(s.n), ghosts.parent])
             x_ext = np.concatenate([s.x, ghosts.x])
-            nl = self._neighbours = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._neighbours)
+            # the last list is handed over (no reference kept here), so a rebuild can free it before allocating
+            nl = self._neighbours = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._hand_over())
             status = np.empty(s.n, dtype=np.int64)
             if self._d1 is None or self._d1.shape != nl.nbr.shape:
                 self._d1 = None  # release the old slopes before allocating the new ones
@@ -151,6 +153,10 @@ class Engine:
                              f"did not converge (h = {s.h[a]:.6g})")
         return ghosts, x_ext, nl, int(iterations)
 
+    def _hand_over(self):
+        nl, self._neighbours = self._neighbours, None
+        return nl
+
     def evaluate(self) -> Rates:
         """All rates at the current positions and (predicted) v, b, u, psi: the effect set's pair loop."""
         s, ph, fx = self.state, self.physics, self.effects
@@ -163,16 +169,24 @@ class Engine:
                       nbr=nl.nbr, d1=self._d1, kid=ph.kernel.kid, xi=ph.xi, gamma=ph.eos.gamma,
                       alpha_v=ph.alpha[0], alpha_b=ph.alpha[1], alpha_u=ph.alpha[2])
         if fx.magnetic:
-            B = arrays["B"] = s.B
+            arrays["B"] = s.B
             # |B|^2 by columns: numpy's sum over a length-2 row axis is ~10x slower than the two products
-            arrays["cf"] = np.sqrt(cs2 + (B[:, 0] * B[:, 0] + B[:, 1] * B[:, 1]) / s.rho)
+            B2 = arrays["B"][:, 0] * arrays["B"][:, 0] + arrays["B"][:, 1] * arrays["B"][:, 1]
+            arrays["cf"] = np.sqrt(cs2 + B2 / s.rho)
+            del B2
         else:
             arrays["cf"] = np.sqrt(cs2)
-        tab = arrays["tab"] = np.empty((x_ext.shape[0], self._loop.N_COL))
+        del cs2
+        n_ext = x_ext.shape[0]
+        tab = arrays["tab"] = self._buffer("tab", n_ext, self._loop.N_COL)
         self._loop.pack(**{k: arrays[k] for k in self._pack_args})
+        c_h = float(arrays["cf"].max())
+        # the table holds positions, B and the speeds from here on: their arrays are released
+        del x_ext, arrays["x_ext"], arrays["cf"], arrays["cs2"]
+        arrays.pop("B", None)
         arrays["partner"] = np.concatenate([np.arange(n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
         if fx.second_order:
-            grad = arrays["grad"] = np.empty((x_ext.shape[0], N_GRAD))
+            grad = arrays["grad"] = self._buffer("grad", n_ext, N_GRAD)
             self._loop.gradients(n, tab, nl.count, nl.nbr, self._d1, grad)
             reflect_gradients(n, ghosts.parent, ghosts.flip, grad)
         if self._acc.shape[0] != acc_rows(n):
@@ -185,41 +199,47 @@ class Engine:
         self._loop.rates(**{k: arrays[k] for k in self._rates_args})
         if ph.gravity is not None:
             out["dv"] += ph.gravity.acceleration(s.x, s.t)
-        c_h = float(arrays["cf"].max())
         out["dpsi"] = None
         if ph.cleaning is not None:
             out["dpsi"] = ph.cleaning.dpsi_dt(s.psi, c_h, s.h, out["div_B"], out["div_v"])
             np.maximum(out["vsig"], c_h, out=out["vsig"])
         return Rates(**out, P=P, c_h=c_h, neighbours=nl.mean_count, density_iterations=iterations)
 
+    def _buffer(self, name: str, rows: int, cols: int) -> np.ndarray:
+        """The first `rows` rows of a per-engine scratch array (the pair table, the gradients), kept from
+        one evaluation to the next and regrown with 1/16 spare rows, so a step does not allocate it."""
+        buf = self._buffers.get(name)
+        if buf is None or buf.shape[0] < rows:
+            self._buffers[name] = None  # release the old one first
+            buf = self._buffers[name] = np.empty((rows + rows // 16, cols))
+        return buf[:rows]
+
     def timestep(self, r: Rates) -> float:
         """dt = min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles (spec §8)."""
-        h = self.state.h
-        accel = np.sqrt(r.dv[:, 0] * r.dv[:, 0] + r.dv[:, 1] * r.dv[:, 1])
-        with np.errstate(divide="ignore"):
-            dt_c = np.min(self.physics.courant * h / r.vsig) if r.vsig.max() > 0 else math.inf
-            dt_f = np.min(self.physics.force_factor * np.sqrt(h / accel)) if accel.max() > 0 else math.inf
-        return float(min(dt_c, dt_f))
+        return float(leapfrog.timestep(self.state.h, r.vsig, r.dv, self.physics.courant, self.physics.force_factor))
 
     # -- the step --------------------------------------------------------------------------------------
     def step(self, dt: float | None = None) -> float:
         """Advance one leapfrog step (spec §8); returns the dt taken."""
         s, ph, r0 = self.state, self.physics, self.rates
         dt = self.dt if dt is None else dt
-        s.x += dt * s.v + 0.5 * dt * dt * r0.dv
+        leapfrog.drift(s.x, s.v, r0.dv, dt, 0.5 * dt * dt)
         self.box.wrap(s.x)
         # a particle past a wall continues the mirrored trajectory: its v^n and a^n are reflected too
         self.box.reflect(s.x, s.v, r0.dv)
         evolved = self._evolved(r0)
-        old = {q: getattr(s, q).copy() for q in evolved}
+        if self._old is None:
+            self._old = {q: np.empty_like(getattr(s, q)) for q in evolved}  # reused: no allocation per step
         for q, rate in evolved.items():
-            getattr(s, q)[...] += dt * rate
+            np.copyto(self._old[q], getattr(s, q))
+            leapfrog.kick(getattr(s, q), rate, dt)
         if ph.variable_h:
-            s.h *= 1.0 + 0.5 * dt * r0.div_v
+            leapfrog.predict_h(s.h, r0.div_v, 0.5 * dt)
         s.t += dt
+        self.rates = r0 = None  # only the evolved rates are needed from here: the rest is released
         r1 = self.evaluate()
         for q, rate in self._evolved(r1).items():
-            getattr(s, q)[...] = old[q] + 0.5 * dt * (evolved[q] + rate)
+            leapfrog.correct(getattr(s, q), self._old[q], evolved[q], rate, 0.5 * dt)
         if ph.drag is not None:
             ph.drag.apply(s.v)
         s.step += 1

@@ -233,5 +233,7 @@ def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: 
             if buf.shape[1] > most + max(3 * ROW_SLACK, most // 4):  # rows far wider than needed: narrow
                 buf = np.ascontiguousarray(buf[:, :most + ROW_SLACK])
             return NeighbourList(counts, buf)
-        # ~1/8 headroom: a list that keeps growing (a compressing region) is rebuilt only a few times
+        # ~1/8 headroom: a list that keeps growing (a compressing region) is rebuilt only a few times;
+        # the old rows are released before the new ones are allocated (the caller hands over `previous`)
+        previous = buf = None
         buf = np.empty((n_real, most + max(ROW_SLACK, most // 8)), dtype=np.int32)

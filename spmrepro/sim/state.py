@@ -50,10 +50,11 @@ class Box:
 
     def wrap(self, x: np.ndarray) -> None:
         """Map positions back into the box along periodic axes, in place."""
+        from .leapfrog import wrap_axis  # numba; numpy's floored remainder bit for bit
+
         for axis in range(2):
             if self.boundary[axis] == PERIODIC:
-                lo, length = self.lo[axis], self.hi[axis] - self.lo[axis]
-                x[:, axis] = lo + np.mod(x[:, axis] - lo, length)
+                wrap_axis(x, axis, self.lo[axis], self.hi[axis] - self.lo[axis])
 
 
     def reflect(self, x: np.ndarray, *vectors: np.ndarray) -> None:

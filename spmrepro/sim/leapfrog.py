@@ -1,0 +1,79 @@
+"""The per-particle arithmetic of the leapfrog step and the timestep (spec §8), as numba loops.
+
+Each loop does, element by element, exactly the floating-point operations of the numpy expression in
+its docstring, in the same order (no fastmath: no fused multiply-adds), so the results are the numpy
+ones bit for bit; one pass over the arrays instead of a temporary per operation. The scalar
+coefficients (dt^2/2, dt/2) are computed by the caller, as numpy would.
+"""
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+JIT = dict(cache=True, error_model="numpy")
+
+
+@numba.njit(**JIT)
+def drift(x, v, a, dt, half_dt2):
+    """x += dt v + (dt^2/2) a (spec §8 predictor for positions)."""
+    for i in range(x.shape[0]):
+        for j in range(x.shape[1]):
+            x[i, j] += dt * v[i, j] + half_dt2 * a[i, j]
+
+
+@numba.njit(**JIT)
+def wrap_axis(x, axis, lo, length):
+    """x[:, axis] = lo + numpy.mod(x[:, axis] - lo, length): numpy's floored remainder (npy_divmod)."""
+    for i in range(x.shape[0]):
+        d = x[i, axis] - lo
+        r = np.fmod(d, length)
+        if r != 0.0:
+            if (length < 0.0) != (r < 0.0):
+                r += length
+        else:
+            r = math.copysign(0.0, length)
+        x[i, axis] = lo + r
+
+
+@numba.njit(**JIT)
+def kick(q, rate, dt):
+    """q += dt rate (the predictor q* = q + dt qdot), q and rate of one shape, flattened."""
+    qf = q.reshape(-1)
+    rf = rate.reshape(-1)
+    for i in range(qf.size):
+        qf[i] += dt * rf[i]
+
+
+@numba.njit(**JIT)
+def correct(q, old, rate0, rate1, half_dt):
+    """q = old + (dt/2) (rate0 + rate1) (the corrector)."""
+    qf = q.reshape(-1)
+    of = old.reshape(-1)
+    r0 = rate0.reshape(-1)
+    r1 = rate1.reshape(-1)
+    for i in range(qf.size):
+        qf[i] = of[i] + half_dt * (r0[i] + r1[i])
+
+
+@numba.njit(**JIT)
+def predict_h(h, div_v, half_dt):
+    """h *= 1 + (dt/2) div v (the smoothing length's predictor, d ln h/dt = -div v / d with d = 2)."""
+    for i in range(h.size):
+        h[i] *= 1.0 + half_dt * div_v[i]
+
+
+@numba.njit(**JIT)
+def timestep(h, vsig, dv, courant, force_factor):
+    """min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles, |a| = sqrt(a_x^2 + a_y^2) (spec §8);
+    a criterion whose denominators all vanish gives inf."""
+    dt_c = math.inf
+    dt_f = math.inf
+    for i in range(h.size):
+        if vsig[i] > 0.0:
+            dt_c = min(dt_c, courant * h[i] / vsig[i])
+        accel = math.sqrt(dv[i, 0] * dv[i, 0] + dv[i, 1] * dv[i, 1])
+        if accel > 0.0:
+            dt_f = min(dt_f, force_factor * math.sqrt(h[i] / accel))
+    return min(dt_c, dt_f)
