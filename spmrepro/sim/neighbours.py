@@ -164,13 +164,19 @@ def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, cap, bu
     A cell is visited only if it lies within radius * max(hs_a, largest hs in the cell) of a, so
     cells may be smaller than the largest interaction radius (compressed regions stay cheap).
     """
-    xs = x[order]
-    hss = hs[order]
+    # cell order, one row per particle: position and reach radius * hs (radius * max(hs_a, hs_b) is
+    # max(radius * hs_a, radius * hs_b) exactly: rounding is monotonic)
+    pts = np.empty((order.size, 3))
+    for p in prange(order.size):
+        pts[p, 0] = x[order[p], 0]
+        pts[p, 1] = x[order[p], 1]
+        pts[p, 2] = radius * hs[order[p]]
     hs_max = hmax.max()
     for a in prange(n_real):
         xa = x[a, 0]
         ya = x[a, 1]
         hsa = hs[a]
+        rha = radius * hsa
         ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
         iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
         span = int(math.ceil(radius * max(hsa, hs_max) / cell))
@@ -184,9 +190,9 @@ def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, cap, bu
                 if gx * gx + gy * gy >= reach * reach:
                     continue
                 for p in range(start[cc], start[cc + 1]):
-                    dx = xa - xs[p, 0]
-                    dy = ya - xs[p, 1]
-                    reach = radius * max(hsa, hss[p])
+                    dx = xa - pts[p, 0]
+                    dy = ya - pts[p, 1]
+                    reach = max(rha, pts[p, 2])
                     if dx * dx + dy * dy < reach * reach and order[p] != a:
                         if c < cap:
                             buf[a, c] = order[p]
