@@ -77,7 +77,7 @@ properties:
         description: The fixed-width pulse runs (spmrepro/atlas/pulse.py); one run per configuration x resolution.
         type: object
         additionalProperties: false
-        required: [scene, amplitude, width, half_length, rows, t_end, columns, configurations]
+        required: [scene, amplitude, width, half_length, rows, t_end, step_cap, columns, configurations]
         properties:
           scene: {type: string}
           amplitude: {$ref: "#/$defs/positive"}
@@ -85,6 +85,7 @@ properties:
           half_length: {$ref: "#/$defs/positive"}
           rows: {type: integer, minimum: 1}
           t_end: {$ref: "#/$defs/positive"}
+          step_cap: {description: "run.max_steps as a multiple of a stable run's steps (a capped run is unstable)", type: number, minimum: 1}
           columns: {description: "lattice columns N of each resolution", type: array, minItems: 1, items: {type: integer, minimum: 4}}
           configurations:
             description: Products of choice lists; the runs are their union.

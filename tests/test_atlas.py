@@ -14,7 +14,7 @@ from spmrepro.atlas.report import BEGIN, END, comparison_sentence, recommendatio
 from spmrepro.experiments.isolated_wave import exact_velocity
 from spmrepro.experiments.snapshot import Snapshot
 
-PULSE = {"amplitude": 0.01, "width": 0.1, "half_length": 1.0, "rows": 4, "t_end": 0.4, "columns": [100, 200],
+PULSE = {"amplitude": 0.01, "width": 0.1, "half_length": 1.0, "rows": 4, "t_end": 0.4, "step_cap": 3.0, "columns": [100, 200],
          "configurations": [{"kernel": ["cubic"], "h_over_dx": [1.2], "xi": [0.5], "stress": ["central"], "beta": [0.1]}]}
 
 
@@ -76,6 +76,8 @@ def test_pulse_runs_are_the_product_times_the_resolutions():
     assert sorted(runs) == ["cubic_h1.2_xi0.5_central_beta0.1_n100", "cubic_h1.2_xi0.5_central_beta0.1_n200"]
     sets = run_overrides(PULSE, runs["cubic_h1.2_xi0.5_central_beta0.1_n200"])
     assert "particles.lattice=[200, 4]" in sets and "box.hi=[1.0, 0.02]" in sets
+    # 3 x t_end c_f / (0.3 h): c_f = sqrt(21) at beta = 0.1, h = 1.2 dx = 0.012
+    assert f"run.max_steps={math.ceil(3 * 0.4 * math.sqrt(21) / (0.3 * 1.2 * 0.01))}" in sets
 
 
 def _linear(entries):

@@ -91,7 +91,7 @@ def draw(rows, outputs, threshold=0.01):
     for r in pulses:
         groups.setdefault((r["kernel"], r["h_over_dx"], r["xi"], r["stress"], r["beta"]), []).append(r)
     for key, runs in groups.items():
-        runs = sorted(runs, key=lambda r: r["dx"])
+        runs = sorted([r for r in runs if r["value"] is not None], key=lambda r: r["dx"])
         order = orders.get(key)
         ls = "-" if key[2] == 1.0 else "--"
         ax.plot([r["dx"] for r in runs], [r["value"] for r in runs], ls, marker=STRESS_MARKERS[key[3]] or ".",

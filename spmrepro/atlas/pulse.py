@@ -10,17 +10,23 @@ Measure: the relative L1 error of the right-moving half at t_end,
     E = (1/N_right) sum_{columns with x > 0} |dv_x - exact| / (A/2),
 i.e. (1/L) int_0^L |error| dx / (A/2) on the column mean profile, which converges like dx^p for a
 scheme of order p. The order p is the least-squares slope of log E against log dx (`convergence_order`).
+A run that blows up (an unstable configuration: omega^2 < 0, eq 26) shrinks its time step without end, so
+every run is capped at `step_cap` times the steps a stable run takes, t_end c_f / (C h) with the Courant
+number C = 0.3 and the fast speed along B0, c_f = sqrt(c^2 + v_A^2), v_A^2 = 2 c^2 / beta; a capped run
+(summary.json: end = max_steps) is recorded as unstable, never as an error number.
 """
 from __future__ import annotations
 
 import itertools
 import json
+import math
 
 import numpy as np
 
 from ..experiments.isolated_wave import run_measures
 
 CHOICES = ("kernel", "h_over_dx", "xi", "stress", "beta")
+COURANT = 0.3      # the scenes' run.courant default (spmrepro/sim/scene.py)
 
 
 def run_id(run: dict) -> str:
@@ -40,6 +46,13 @@ def pulse_runs(spec: dict) -> dict[str, dict]:
     return runs
 
 
+def step_cap(spec: dict, run: dict) -> int:
+    """run.max_steps of one run: spec["step_cap"] x the Courant estimate of a stable run's steps."""
+    dx = 2.0 * float(spec["half_length"]) / int(run["columns"])
+    c_fast = math.sqrt(1.0 + 2.0 / float(run["beta"]))
+    return math.ceil(spec["step_cap"] * spec["t_end"] * c_fast / (COURANT * run["h_over_dx"] * dx))
+
+
 def run_overrides(spec: dict, run: dict) -> list[str]:
     """The scene's `--set` assignments of one run (see module doc)."""
     half, rows, n = float(spec["half_length"]), int(spec["rows"]), int(run["columns"])
@@ -48,7 +61,8 @@ def run_overrides(spec: dict, run: dict) -> list[str]:
     return [f"kernel={run['kernel']}", f"h_fact={run['h_over_dx']}", f"physics.xi={run['xi']}",
             f"physics.stress={run['stress']}", f"initial.magnetic_field.beta={run['beta']}",
             f"box.lo=[{-half!r}, {-0.5 * rows * dx!r}]", f"box.hi=[{half!r}, {0.5 * rows * dx!r}]",
-            f"particles.lattice=[{n}, {rows}]", f"initial.pulse={json.dumps(pulse)}", f"run.t_end={spec['t_end']}"]
+            f"particles.lattice=[{n}, {rows}]", f"initial.pulse={json.dumps(pulse)}", f"run.t_end={spec['t_end']}",
+            f"run.max_steps={step_cap(spec, run)}"]
 
 
 def relative_l1(snap) -> float:

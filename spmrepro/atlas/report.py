@@ -117,7 +117,8 @@ def pulse_lines(rows, threshold) -> list[str]:
              "| configuration | lattice columns | E at each | order of convergence | s per particle-step (finest) "
              "| step-loop seconds (finest) |", "|---|---|---|---|---|---|"]
     for o in orders:
-        runs = sorted([r for r in pulses if all(r[k] == o[k] for k in CONFIG_KEYS)], key=lambda r: r["columns"])
+        runs = sorted([r for r in pulses if all(r[k] == o[k] for k in CONFIG_KEYS) and r["value"] is not None],
+                      key=lambda r: r["columns"])
         order = "n/a" if o["value"] is None else f"{o['value']:.2f}"
         lines.append(f"| {_config_name(*(o[k] for k in CONFIG_KEYS))} | {o['columns']} "
                      f"| {' / '.join(format(r['value'], '.2g') for r in runs)} | {order} "
@@ -132,6 +133,10 @@ def pulse_lines(rows, threshold) -> list[str]:
                       f"({best['particles']:.0f} particles x {best['steps']:.0f} steps)."]
         else:
             lines += ["", f"At beta = {beta:g} no pulse run reaches E < {100 * threshold:g} %."]
+    blown = [r for r in pulses if r["unstable"]]
+    if blown:
+        lines += ["", "Runs that blew up (stopped at their step cap; unstable, no error number): "
+                  + "; ".join(f"{_config_name(*(r[k] for k in CONFIG_KEYS))} at {r['columns']} columns" for r in blown) + "."]
     total = sum(r["wall_seconds"] for r in pulses)
     peak = max(r["max_rss_mb"] or 0.0 for r in pulses)
     lines += ["", f"The {len(pulses)} pulse runs took {total:.0f} s of job wall time in all (the sum over jobs from "

@@ -6,7 +6,8 @@ Columns (empty where a column does not apply to the row's part):
   mode, region       linear rows: slow | fast; long | k<=0.25 | k<=0.5 (spmrepro/atlas/linear.py)
   measure, value     phase_error (worst |c_num/c_exact - 1|), l1_relative (the pulse's E,
                      spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions)
-  unstable           linear rows: omega^2 < 0 somewhere in the region (value is then empty)
+  unstable           linear rows: omega^2 < 0 somewhere in the region; pulse rows: the run blew up (stopped at
+                     its step cap); the value is then empty
   lattice_neighbours neighbours per particle on the square lattice (kernel support x h/dx)
   neighbours         the engine's mean neighbour count (probe for linear rows, the run's last step for pulses)
   seconds_per_particle_step   linear rows: the probe's median (spmrepro/atlas/probe.py, stress central);
@@ -67,7 +68,9 @@ def pulse_row(run: dict, beta: float, run_dir, benchmark) -> dict:
     loop = summary["step_seconds_this_session"]
     lo, hi = snap.setting("box.lo"), snap.setting("box.hi")
     dx = (hi[0] - lo[0]) / run["columns"]
-    return {"part": "pulse", **run, "beta": beta, "dx": dx, "measure": "l1_relative", "value": relative_l1(snap),
+    unstable = not summary["finished"]      # capped at run.max_steps: it blew up (spmrepro/atlas/pulse.py)
+    return {"part": "pulse", **run, "beta": beta, "dx": dx, "measure": "l1_relative",
+            "value": None if unstable else relative_l1(snap), "unstable": unstable,
             "lattice_neighbours": lattice_neighbours(run["kernel"], run["h_over_dx"]),
             "neighbours": summary["last"]["neighbours"],
             "seconds_per_particle_step": loop / (particles * steps) if steps else None,
@@ -82,6 +85,9 @@ def order_rows(pulse_rows) -> list[dict]:
         groups.setdefault((r["kernel"], r["h_over_dx"], r["xi"], r["stress"], r["beta"]), []).append(r)
     rows = []
     for (kernel, h, xi, stress, beta), runs in groups.items():
+        if len(runs) < 2:
+            continue
+        runs = [r for r in runs if r["value"] is not None]
         if len(runs) < 2:
             continue
         order = convergence_order([r["dx"] for r in runs], [r["value"] for r in runs])
