@@ -112,7 +112,7 @@ accuracy_cost:            # the accuracy-cost atlas (issue 11): `snakemake --cor
     repeats: 5
   pulse:                  # fixed-width pulse w = 0.1 on [-1, 1] x 8 rows, t = 0.4 (the slow mode along B0)
     scene: config/scenes/isolated-wave.yaml
-    amplitude: 0.01
+    amplitude: 1.0e-4     # small: at A = 0.01 the nonlinear speed c + v shifts the peak by ~A t/2, an E floor of ~0.3 %
     width: 0.1
     half_length: 1.0
     rows: 8

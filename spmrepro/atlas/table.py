@@ -7,7 +7,7 @@ Columns (empty where a column does not apply to the row's part):
   measure, value     phase_error (worst |c_num/c_exact - 1|), l1_relative (the pulse's E,
                      spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions)
   unstable           linear rows: omega^2 < 0 somewhere in the region; pulse rows: the run blew up (stopped at
-                     its step cap); the value is then empty
+                     its step cap, or its lattice columns broke up); the value is then empty
   lattice_neighbours neighbours per particle on the square lattice (kernel support x h/dx)
   neighbours         the engine's mean neighbour count (probe for linear rows, the run's last step for pulses)
   seconds_per_particle_step   linear rows: the probe's median (spmrepro/atlas/probe.py, stress central);
@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import atomic_path
+from ..errors import InputError
 from ..experiments.snapshot import load_snapshot
 from .linear import lattice_neighbours
 from .pulse import convergence_order, relative_l1
@@ -68,9 +69,14 @@ def pulse_row(run: dict, beta: float, run_dir, benchmark) -> dict:
     loop = summary["step_seconds_this_session"]
     lo, hi = snap.setting("box.lo"), snap.setting("box.hi")
     dx = (hi[0] - lo[0]) / run["columns"]
-    unstable = not summary["finished"]      # capped at run.max_steps: it blew up (spmrepro/atlas/pulse.py)
+    value = None
+    if summary["finished"]:                 # else capped at run.max_steps: it blew up (spmrepro/atlas/pulse.py)
+        try:
+            value = relative_l1(snap)
+        except InputError:                  # the lattice columns broke up: unstable too
+            value = None
     return {"part": "pulse", **run, "beta": beta, "dx": dx, "measure": "l1_relative",
-            "value": None if unstable else relative_l1(snap), "unstable": unstable,
+            "value": value, "unstable": value is None,
             "lattice_neighbours": lattice_neighbours(run["kernel"], run["h_over_dx"]),
             "neighbours": summary["last"]["neighbours"],
             "seconds_per_particle_step": loop / (particles * steps) if steps else None,
