@@ -7,7 +7,8 @@ Columns (empty where a column does not apply to the row's part):
   measure, value     phase_error (worst |c_num/c_exact - 1|), l1_relative (the pulse's E,
                      spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions)
   unstable           linear rows: omega^2 < 0 somewhere in the region; pulse rows: the run blew up (stopped at
-                     its step cap, or its lattice columns broke up); the value is then empty
+                     its step cap, max|v| above twice the initial amplitude at the end, or its lattice columns
+                     broke up); the value is then empty
   lattice_neighbours neighbours per particle on the square lattice (kernel support x h/dx)
   neighbours         the engine's mean neighbour count (probe for linear rows, the run's last step for pulses)
   seconds_per_particle_step   linear rows: the probe's median (spmrepro/atlas/probe.py, stress central);
@@ -32,6 +33,7 @@ from ..experiments.snapshot import load_snapshot
 from .linear import lattice_neighbours
 from .pulse import convergence_order, relative_l1
 
+GROWTH_LIMIT = 2.0   # a linear wave never exceeds its initial amplitude A by this factor: max|v| > 2A is a blow-up
 COLUMNS = ["part", "kernel", "h_over_dx", "xi", "beta", "stress", "columns", "dx", "mode", "region", "measure",
            "value", "unstable", "lattice_neighbours", "neighbours", "seconds_per_particle_step", "dt_over_dx",
            "particles", "steps", "step_seconds", "wall_seconds", "max_rss_mb"]
@@ -70,7 +72,8 @@ def pulse_row(run: dict, beta: float, run_dir, benchmark) -> dict:
     lo, hi = snap.setting("box.lo"), snap.setting("box.hi")
     dx = (hi[0] - lo[0]) / run["columns"]
     value = None
-    if summary["finished"]:                 # else capped at run.max_steps: it blew up (spmrepro/atlas/pulse.py)
+    grown = summary["last"]["v_max"] > GROWTH_LIMIT * float(snap.setting("initial.pulse.amplitude"))
+    if summary["finished"] and not grown:   # else capped at run.max_steps, or grown: it blew up
         try:
             value = relative_l1(snap)
         except InputError:                  # the lattice columns broke up: unstable too
