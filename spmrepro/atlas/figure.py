@@ -103,7 +103,7 @@ def draw(rows, outputs, threshold=0.01):
     ax.set_xlabel(r"$\Delta x$")
     ax.set_ylabel("relative L1 error E")
     if groups:
-        ax.legend(fontsize=4.5, ncol=2, loc="lower right")
+        ax.legend(fontsize=4.5, ncol=1, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     panel_letter(ax, "f", "convergence of the pulse, measured order p")
     fig.suptitle("What accuracy costs: open markers xi = 1, filled xi = 1/2, colour = kernel; "
                  "pulse: triangles artificial, diamonds riemann stress; x = unstable (omega^2 < 0)", fontsize=8)
