@@ -74,8 +74,8 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
   colliding_flows:        # Fig 9: v_x = +-3.75, settled particles, riemann + cleaning, t = 0.2
     scene: config/scenes/colliding-flows.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
-    # mean spacing 0.016 until a rebuild on a quiet machine (the scene file's 0.005 costs ~30x: docs/as-built.md)
-    set: {particles.settled.count: [280, 8]}
+    # mean spacing 0.0125 (the scene file's spec CHOICE 0.005 costs ~25x: docs/as-built.md)
+    set: {particles.settled.count: [560, 10]}
   hydrostatic:            # Fig 10: g_x = -2 tanh x, walls, drag, until max|v| < 1e-3
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}

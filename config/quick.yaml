@@ -11,8 +11,8 @@ linear:
   beta_scan: {n_beta: 7, n_k: 60, k_min: 0.01}
   stability: {beta: [0.1, 0.01], h_over_dx: [1.2], n_grid: 12}
 simulate:                 # every experiment's physics, at CI resolution
-  isolated_wave: {set: {particles.lattice: [200, 8]}}
-  colliding_flows: {set: {particles.settled.count: [225, 6]}}
+  isolated_wave: {set: {particles.lattice: [400, 8]}}
+  colliding_flows: {set: {particles.settled.count: [280, 5]}}
   hydrostatic: {set: {particles.settled.count: [100, 12], run.t_end: 3.0}}
   blast_wave: {set: {particles.lattice: [64, 64]}}
 accuracy_cost:            # the atlas's code path at CI size

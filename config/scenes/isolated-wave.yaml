@@ -1,8 +1,8 @@
 # Fig 8, isolated wave ([I15] §5.1, spec §11.1): dv_x = 0.01 exp(-(x / 3h)^2), h = h_fact dx, on a square
 # lattice dx = 0.01 (spec CHOICE). The solution does not depend on y, so a periodic strip of 16 rows stands
-# in for [-2, 2] x [-1, 1]. beta = 0.1 at P = 1. Constant h (as [CW03] and the linear analysis): with
-# variable h the xi = 1/2 pulse grows a supersonic wave train the fixed-h linear solver does not predict.
-# For xi = 1 short waves reach the periodic seam x = +-2 by t ~ 0.45 (up to ~c_a = 4.5 c) and re-enter.
+# in for the full height. beta = 0.1 at P = 1. x: -4 < x < 4 instead of the spec's [-2, 2]: for xi = 1 the
+# wave train ahead of each pulse still has 10 % of the pulse's height at x = +-2 by t = 0.6, so in [-2, 2] the
+# two trains meet across the periodic seam; in [-4, 4] nothing above 3e-5 reaches |x| = 2 (docs/as-built.md).
 # Other kernels and xi: --set kernel=cubic --set physics.xi=0.5.
 # Constant h = 1.2 dx, as in the linear analysis and in [CW03]'s pulse test (spec §11.1): with variable h the
 # grad-h scheme itself sends a precursor ahead of this 3.6 dx wide pulse even without a field (docs/as-built.md).
@@ -11,11 +11,11 @@ kernel: truncated-gaussian
 h_fact: 1.2
 variable_h: false
 box:
-  lo: [-2.0, -0.08]
-  hi: [2.0, 0.08]
+  lo: [-4.0, -0.08]
+  hi: [4.0, 0.08]
   boundary: [periodic, periodic]
 particles:
-  lattice: [400, 16]
+  lattice: [800, 16]
 physics:
   eos: {kind: isothermal, sound_speed: 1.0}
   stress: central
