@@ -79,17 +79,17 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
   hydrostatic:            # Fig 10: g_x = -2 tanh x, walls, drag, until max|v| < 1e-3
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
-    # at most t = 5 (2.5 sound crossings of the half box, 25 drag e-foldings): the settled particles keep
-    # max|v| at a few 1e-3 for long (summary.json says which end a run reached; docs/as-built.md)
-    # and, until a rebuild on a quiet machine, at mean spacing 0.04 (the scene file's 0.02 costs 8x)
-    set: {run.t_end: 5.0, particles.settled.count: [100, 12]}
-  blast_wave:             # Fig 11: adiabatic, t = 0.03; the paper's 512^2 is the scene file's lattice
+    # at most t = 20: the drag (per step) makes the relaxation diffusive, e-folding in t ~ 6 at beta = 0.01
+    # (bulk residual of xi = 1/2: 14.5 % at t = 5, 1.4 % at t = 20), and max|v| < 1e-3 was not reached by
+    # then (beta = 0.01, xi = 1/2): the outer, thin gas keeps drifting in y at ~0.015 (summary.json says which
+    # end a run reached; docs/as-built.md).
+    # Mean spacing 0.04 (the scene file's spec CHOICE 0.02, 5000 particles, costs ~8x: 4x the particles,
+    # 2x the steps)
+    set: {run.t_end: 20.0, particles.settled.count: [100, 12]}
+  blast_wave:             # Fig 11: adiabatic, t = 0.03, the paper's 512^2 (the scene file's lattice)
     scene: config/scenes/blast-wave.yaml
     sweep: {xi: [1.0, 0.5]}
     threads: 2
-    # 256^2 until a 512^2 rebuild has been measured on a quiet machine (about 2 x 11 min on 2 cores at the
-    # engine benchmark's rate; docs/as-built.md); delete this `set` line for the paper's 512^2
-    set: {particles.lattice: [256, 256]}
 accuracy_cost:            # the accuracy-cost atlas (issue 11): `snakemake --cores 2 accuracy_cost`, not part of `all`
   readme: README.md       # the report rewrites the README's accuracy-cost section (between its markers)
   linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
