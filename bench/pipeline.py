@@ -6,9 +6,12 @@ reports, per figure, when its PNG was written (seconds after the start: what a u
 full rebuild) and the wall seconds of the jobs it needs (its linear scans or its settle/simulate/analyse
 jobs, and the figure job; a scan two figures share counts for both). Per rule: jobs, summed wall
 seconds, largest peak memory. Numbers are this machine's; the load average before and after is printed.
-Target (issue 8): all twelve figures in <= 30 min on 2 cores.
+Targets (issue 8): all twelve figures in <= 30 min on 2 cores; the quick config (CI) in <= 10 min with cold caches.
 
-    .venv/bin/python bench/pipeline.py [--quick] [--repeat N] [--keep DIR]
+    .venv/bin/python bench/pipeline.py [--quick] [--cold] [--repeat N] [--keep DIR]
+
+--cold gives the run empty numba and pair-loop caches (NUMBA_CACHE_DIR, SPMREPRO_PAIRLOOP_DIR), as on a
+fresh machine: every effect set's compile is then inside the wall time.
 
 --keep DIR runs in DIR (which must not exist) and leaves the rebuilt results there. Writes
 bench/results/pipeline[-quick].json.
@@ -71,14 +74,17 @@ def benchmarks(results: Path) -> list[tuple[str, str, float, float]]:
     return rows
 
 
-def run_once(quick: bool, workdir: Path) -> dict:
+def run_once(quick: bool, cold: bool, workdir: Path) -> dict:
     fresh_copy(workdir)
+    env = dict(os.environ)
+    if cold:
+        env.update(NUMBA_CACHE_DIR=str(workdir / "cache" / "numba"), SPMREPRO_PAIRLOOP_DIR=str(workdir / "cache" / "pairloops"))
     command = [sys.executable, "-m", "snakemake", "--cores", "2", "all"]
     if quick:
         command += ["--configfile", "config/quick.yaml"]
     load0 = os.getloadavg()
     start = time.time()
-    proc = subprocess.run(command, cwd=workdir, capture_output=True, text=True)
+    proc = subprocess.run(command, cwd=workdir, env=env, capture_output=True, text=True)
     wall = time.time() - start
     if proc.returncode:
         sys.exit(f"pipeline failed:\n{proc.stderr[-3000:]}")
@@ -96,13 +102,14 @@ def run_once(quick: bool, workdir: Path) -> dict:
         entry["jobs"] += 1
         entry["wall_s"] += s
         entry["max_rss_mb"] = max(entry["max_rss_mb"], rss)
-    return {"wall_s": wall, "figures": figures, "rules": dict(per_rule),
+    return {"wall_s": wall, "cold_caches": cold, "figures": figures, "rules": dict(per_rule),
             "load_average_before": load0, "load_average_after": os.getloadavg()}
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="use config/quick.yaml (CI size)")
+    parser.add_argument("--cold", action="store_true", help="empty numba and pair-loop caches (a fresh machine)")
     parser.add_argument("--repeat", type=int, default=1, help="runs; the median wall time is reported")
     parser.add_argument("--keep", type=Path, help="run in this new directory and keep its results (one run)")
     args = parser.parse_args()
@@ -110,15 +117,15 @@ def main():
     for _ in range(1 if args.keep else args.repeat):
         if args.keep:
             args.keep.mkdir(parents=True)
-            runs.append(run_once(args.quick, args.keep))
+            runs.append(run_once(args.quick, args.cold, args.keep))
         else:
             with tempfile.TemporaryDirectory() as tmp:
-                runs.append(run_once(args.quick, Path(tmp)))
+                runs.append(run_once(args.quick, args.cold, Path(tmp)))
     walls = [r["wall_s"] for r in runs]
     last = runs[-1]
-    label = "quick" if args.quick else "default (paper sizes)"
+    label = ("quick" if args.quick else "default (paper sizes)") + (", cold caches" if args.cold else "")
     print(f"pipeline, {label} config, empty results/, 2 cores: wall {statistics.median(walls):.0f} s "
-          f"(median of {len(walls)}: {', '.join(f'{w:.0f}' for w in walls)}); target <= 1800 s; load average "
+          f"(median of {len(walls)}: {', '.join(f'{w:.0f}' for w in walls)}); target {600 if args.quick else 1800} s; load average "
           f"{last['load_average_before'][0]:.1f} before, {last['load_average_after'][0]:.1f} after")
     print("| figure | PNG written after [s] | wall seconds of its jobs |\n| --- | --- | --- |")
     for fig, f in last["figures"].items():
