@@ -11,7 +11,7 @@ import click
 
 from .engine import GuardError
 from .guards import xi_warning
-from .run import CHECKPOINT, checkpoint_matches, config_digest, run_scene
+from .run import CHECKPOINT, checkpoint_matches, config_digest, prepare_output, run_scene
 from .scene import apply_overrides, build_scene, read_scene_yaml, settled_spec
 
 GUARD_EXIT = 3
@@ -100,6 +100,7 @@ def settle_command(scene_file, output, threads, progress, overrides):
     from .settle import settle, write_settled
 
     cfg = apply_overrides(read_scene_yaml(scene_file), overrides)
+    prepare_output(output.parent)
     n_threads = _set_threads(threads)
     start, cpu = time.perf_counter(), time.process_time()
     try:

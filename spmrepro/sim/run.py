@@ -136,7 +136,7 @@ def _json_safe(d: dict) -> dict:
     return {k: (v if not isinstance(v, float) or np.isfinite(v) else None) for k, v in d.items()}
 
 
-def _prepare_output(output: Path) -> None:
+def prepare_output(output: Path) -> None:
     """Make `output` and test-write a file in it, before any compute: an unwritable directory (read-only,
     below a regular file, a regular file itself) is an InputError naming it."""
     probe = output / f".write-test.{os.getpid()}"
@@ -186,7 +186,7 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
         fx = scene.physics.effects
         needs = ("db", "div_B") * fx.magnetic + ("du",) * fx.adiabatic + ("dpsi",) * fx.cleaning
         scene.state, rates, history = load_checkpoint(output / CHECKPOINT, digest, like=scene.state, needs=needs)
-    _prepare_output(output)
+    prepare_output(output)
     for name in (SNAPSHOT, SUMMARY) if resume else (SNAPSHOT, SUMMARY, CHECKPOINT):
         (output / name).unlink(missing_ok=True)   # an earlier run's files: the directory describes this run
     _write_status(output, "running", "", scene.state.step, scene.state.t, digest)

@@ -83,6 +83,21 @@ def test_output_on_a_read_only_filesystem(tmp_path, record):
     assert_bad_input(outcome, r"--output: /proc/spmrepro-stress-out", before, tmp_path)
 
 
+@pytest.mark.parametrize("where", ["below-a-file", "a-directory"])
+def test_settle_output_checked_before_settling(tmp_path, record, where):
+    """`spmrepro settle` refuses an output it cannot write before it relaxes anything (the settling runs
+    thousands of steps)."""
+    cfg = scene(particles={"settled": {"count": [8, 8], "seed": 7}})
+    path = write(tmp_path, cfg)
+    (tmp_path / "file").write_text("x")
+    (tmp_path / "dir").mkdir()
+    target = tmp_path / "file" / "settled.npz" if where == "below-a-file" else tmp_path / "dir"
+    before = tree(tmp_path)
+    outcome = spmrepro("settle", path, "-o", target, "--no-progress", "--threads", "1")
+    record(2, outcome, f"settle -o {where.replace('-', ' ')}")
+    assert_bad_input(outcome, r"--output'?(: | / '-o': ).*(file|dir)", before, tmp_path)
+
+
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes into a read-only directory anyway")
 def test_output_in_a_read_only_directory(tmp_path, record):
     path = write(tmp_path, TINY)

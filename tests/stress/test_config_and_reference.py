@@ -1,6 +1,7 @@
 """Items 8 and 9 of issue 10: pipeline config errors in one line naming the key; tampered reference files fail."""
 import copy
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -61,6 +62,19 @@ def test_snakemake_reports_one_line_first(tmp_path, record, override, key):
              if line and not line.startswith(("Using workflow specific profile", "Config file"))]
     record(8, Outcome(proc.returncode, lines[0] if lines else ""), f"snakemake -n --configfile with {key}")
     assert proc.returncode != 0 and len(lines) == 1 and lines[0].startswith(f"spmrepro: error: config: {key}:"), lines
+
+
+def test_snakemake_refuses_a_duplicate_key(tmp_path, record):
+    """Issue 10 item 5 for the pipeline: snakemake's loader keeps the last of two equal keys; ours refuses them."""
+    extra = tmp_path / "dup.yaml"
+    extra.write_text("results_dir: results/quick\nresults_dir: results/other\n")
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--configfile", str(extra)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    lines = [line for line in (proc.stdout + proc.stderr).splitlines()
+             if line and not line.startswith(("Using workflow specific profile", "Config file"))]
+    record(5, Outcome(proc.returncode, lines[0] if lines else ""), "snakemake --configfile with a duplicate key")
+    assert proc.returncode != 0 and len(lines) == 1, lines
+    assert re.search(r"dup\.yaml.*duplicate key 'results_dir'", lines[0]), lines[0]
 
 
 # -- 9: tampered reference files ---------------------------------------------------------------------------------

@@ -22,7 +22,12 @@ from spmrepro.errors import InputError
 
 # The schema ships inside the package (spmrepro/config.schema.yaml), so `spmrepro` finds it when installed.
 # spmrepro's validator, not snakemake's: one line naming the key path first (with a "did you mean" for a typo).
+# snakemake's own YAML loader keeps the last of two equal keys: read every config file again with spmrepro's
+# (duplicate keys refused) before validating the merged config.
 try:
+    for _configfile in ["config/config.yaml", *(workflow.overwrite_configfiles or [])]:
+        if Path(_configfile).is_file():
+            spmrepro.config.read_yaml(_configfile, "config")
     spmrepro.config.validate_config(config)
 except InputError as err:
     sys.exit(f"spmrepro: error: {err}")
