@@ -213,12 +213,12 @@ def blast_wave_claims(scan):
                         "The density map with xi = 1/2 is quite similar to that with xi = 1" + form, "quite similar",
                         "the maps differ by {diff:.2f} % of the xi-one map's contrast (sum |difference| / sum |rho - median rho|)", {"diff": 100 * diff},
                         f"<= {100 * MAP_TOL:g} %", diff <= MAP_TOL))
-        values = {"s1": r1["nn_spread"], "sh": rh["nn_spread"], "p1": 100 * r1["paired_fraction"],
-                  "ph": 100 * rh["paired_fraction"]}
+        values = {"xi1": r1["xi"], "xih": rh["xi"], "s1": r1["nn_spread"], "sh": rh["nn_spread"],
+                  "p1": 100 * r1["paired_fraction"], "ph": 100 * rh["paired_fraction"]}
         rows.append(row("blast-xi-half-no-disorder", "6.1 / Fig 11b",
                         "xi = 1/2 shows no significant particle disorder (unlike TP12's scheme), but xi = 1 is smoother"
                         + form, "no strong disorder; xi = 1 smoother",
-                        "nearest-neighbour spread std(q)/mean(q): xi = 1 {s1:.4f}, xi = 1/2 {sh:.4f}; "
+                        "nearest-neighbour spread std(q)/mean(q): xi = {xi1:g} {s1:.4f}, xi = {xih:g} {sh:.4f}; "
                         "paired (q below one half): {p1:.3f} %, {ph:.3f} %", values,
                         f"paired fraction <= {100 * PAIRED_TOL:g} % for xi = 1/2; spread(xi = 1) < spread(xi = 1/2)",
                         rh["paired_fraction"] <= PAIRED_TOL and r1["nn_spread"] < rh["nn_spread"]))
