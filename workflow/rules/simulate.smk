@@ -90,7 +90,7 @@ def experiment_threads(wildcards):
 
 # Resources from measurement, not guesses: the committed cost table (results/benchmarks.tsv, written on
 # purpose by `snakemake --cores 2 cost_table` after a full rebuild) holds each job's wall time and peak
-# memory. A job asks for 1.5x its measured memory (+100 MB) and 2x its measured wall time (+1 min); a job
+# memory. A job asks for 1.5x its measured memory (+100 MB) and 2x its measured wall time (+6 min); a job
 # the table does not hold takes the largest measurement of its experiment (CI-sized jobs are smaller than
 # the full ones measured); only a job of an experiment never measured asks for the fallback 1000 MB, 60 min.
 COST_TABLE = "results/benchmarks.tsv"
@@ -131,8 +131,13 @@ def measured_runtime(rule_name):
     def runtime(wildcards):
         key = f"{wildcards.experiment}.{getattr(wildcards, 'run', getattr(wildcards, 'kernel', ''))}"
         cost = _cost(rule_name, wildcards.experiment, key)
-        return int(2 * cost[0] / 60) + 1 if cost else 60
+        return int((2 * cost[0] + COLD_COMPILE_S) / 60) + 1 if cost else 60
     return runtime
+
+
+# A job's measured wall time may be a cache load's; on a fresh node numba first compiles (bench/engine.py: 44-56 s
+# for everything up to the first step, quiet machine), so the runtime limit adds 5 min for that and a loaded node.
+COLD_COMPILE_S = 300
 
 
 def experiment_snapshots(wildcards):
