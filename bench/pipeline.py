@@ -74,6 +74,24 @@ def benchmarks(results: Path) -> list[tuple[str, str, float, float]]:
     return rows
 
 
+def summarise(results: Path, start: float) -> dict:
+    """Per figure (PNG time after `start`, summed wall time of its jobs) and per rule, from a run's benchmark files."""
+    rows = benchmarks(results)
+    figures = {}
+    for fig, needs in figure_jobs().items():
+        png = results / "figures" / f"{fig}.png"
+        job_s = sum(s for rule, name, s, _ in rows for r, prefix in needs
+                    if rule == r and (name == prefix or (prefix.endswith(".") and name.startswith(prefix))))
+        figures[fig] = {"finished_after_s": png.stat().st_mtime - start, "job_seconds": job_s}
+    per_rule = defaultdict(lambda: {"jobs": 0, "wall_s": 0.0, "max_rss_mb": 0.0})
+    for rule, _, s, rss in rows:
+        entry = per_rule[rule]
+        entry["jobs"] += 1
+        entry["wall_s"] += s
+        entry["max_rss_mb"] = max(entry["max_rss_mb"], rss)
+    return {"figures": figures, "rules": dict(per_rule)}
+
+
 def run_once(quick: bool, cold: bool, workdir: Path) -> dict:
     fresh_copy(workdir)
     env = dict(os.environ)
@@ -89,20 +107,7 @@ def run_once(quick: bool, cold: bool, workdir: Path) -> dict:
     if proc.returncode:
         sys.exit(f"pipeline failed:\n{proc.stderr[-3000:]}")
     results = workdir / ("results/quick" if quick else "results")
-    rows = benchmarks(results)
-    figures = {}
-    for fig, needs in figure_jobs().items():
-        png = results / "figures" / f"{fig}.png"
-        job_s = sum(s for rule, name, s, _ in rows for r, prefix in needs
-                    if rule == r and (name == prefix or (prefix.endswith(".") and name.startswith(prefix))))
-        figures[fig] = {"finished_after_s": png.stat().st_mtime - start, "job_seconds": job_s}
-    per_rule = defaultdict(lambda: {"jobs": 0, "wall_s": 0.0, "max_rss_mb": 0.0})
-    for rule, _, s, rss in rows:
-        entry = per_rule[rule]
-        entry["jobs"] += 1
-        entry["wall_s"] += s
-        entry["max_rss_mb"] = max(entry["max_rss_mb"], rss)
-    return {"wall_s": wall, "cold_caches": cold, "figures": figures, "rules": dict(per_rule),
+    return {"wall_s": wall, "cold_caches": cold, **summarise(results, start),
             "load_average_before": load0, "load_average_after": os.getloadavg()}
 
 
