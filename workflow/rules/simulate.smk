@@ -119,6 +119,11 @@ def _cost(rule_name, experiment, key):
     return (max(v[0] for v in same), max(v[1] for v in same)) if same else None
 
 
+# A job's measured wall time may be a cache load's; on a fresh node numba first compiles (bench/engine.py: 44-56 s
+# for everything up to the first step, quiet machine), so the runtime limit adds 5 min for that and a loaded node.
+COLD_COMPILE_S = 300
+
+
 def measured_mem_mb(rule_name):
     def mem_mb(wildcards):
         key = f"{wildcards.experiment}.{getattr(wildcards, 'run', getattr(wildcards, 'kernel', ''))}"
@@ -134,10 +139,6 @@ def measured_runtime(rule_name):
         return int((2 * cost[0] + COLD_COMPILE_S) / 60) + 1 if cost else 60
     return runtime
 
-
-# A job's measured wall time may be a cache load's; on a fresh node numba first compiles (bench/engine.py: 44-56 s
-# for everything up to the first step, quiet machine), so the runtime limit adds 5 min for that and a loaded node.
-COLD_COMPILE_S = 300
 
 
 def experiment_snapshots(wildcards):
