@@ -23,10 +23,16 @@ from numba import prange
 from ..kernels import shape, shape_d1, shape_dh
 
 JIT = dict(cache=True, error_model="numpy")
-# Pair loops (here and in forces.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
+# The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
 # at round-off only and the loops run ~8% faster. No nnan/ninf/reassoc: NaNs and infs propagate as
 # IEEE says, so the guards (guards.py) still see them.
 PAIR_JIT = dict(JIT, parallel=True, fastmath={"contract", "arcp"})
+# The density solve is IEEE arithmetic (no fastmath; fastmath gains nothing measurable here). numba compiles
+# a prange body twice: alone, which is what runs in the process that compiles, and again inside the caller,
+# which is what the disk cache keeps. With fastmath LLVM fused different multiply-adds in the two copies,
+# so a process that compiled solve_density and one that loaded it from the cache differed at 1e-16
+# (docs/as-built.md "Compiled or cached"); without fastmath both copies round the same.
+DENSITY_JIT = dict(JIT, parallel=True)
 MAX_ITERATIONS = 60
 NEWTON_ITERATIONS = 10  # then bisection only
 SOLVE_CHUNKS = 256  # blocks of consecutive particles sharing one scratch row (static schedule, any thread count)
@@ -59,7 +65,7 @@ def _sums(a, h, r, m, count, nbr, kid, cnorm, d1):
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
 
-@numba.njit(**PAIR_JIT)
+@numba.njit(**DENSITY_JIT)
 def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status, d1):
     """Fill rho, omega and (if variable_h) h for the real particles, in place.
 
