@@ -10,6 +10,8 @@ rule figure:
     output:
         pdf=results_path("figures/{fig}.pdf"),
         png=report(results_path("figures/{fig}.png"), category="Figures", caption="../report/figure.rst"),
+    # the highest: a figure is plotted as soon as its data exist, before any other ready job
+    priority: 30
     log:
         results_path("logs/figure/{fig}.log"),
     benchmark:

@@ -6,6 +6,8 @@ rule linear_scan:
         SCAN_CODE,
     output:
         data_file("{job}"),
+    # seconds each: before the particle runs (priority 0), so the linear figures come first
+    priority: 10
     params:
         spec=job_spec,
     message:

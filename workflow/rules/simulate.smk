@@ -219,6 +219,8 @@ rule analyse:
         code=analyse_code,
     output:
         results_path("data/{experiment}.npz"),
+    # as soon as an experiment's runs are done, before further particle runs, so its figure follows
+    priority: 20
     message:
         "analyse {wildcards.experiment} -> {output}"
     log:
