@@ -41,46 +41,52 @@ CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
 
 
 @numba.njit(inline="always")
-def _distances(a, x, count, nbr, r):
-    """r[k] = |x_a - x_b| for the neighbours b = nbr[a, k] (fixed while h_a is iterated)."""
+def _distances(a, x, start, count, nbr, r):
+    """r[k] = |x_a - x_b| for the neighbours b = nbr[start[a] + k] (fixed while h_a is iterated)."""
+    row = start[a]
     for k in range(count[a]):
-        b = nbr[a, k]
+        b = nbr[row + k]
         dx = x[a, 0] - x[b, 0]
         dy = x[a, 1] - x[b, 1]
         r[k] = math.sqrt(dx * dx + dy * dy)
 
 
 @numba.njit(inline="always")
-def _sums(a, h, r, m, count, nbr, kid, cnorm, d1):
-    """rho(h) and d rho/dh for particle a at smoothing length h; d1[a, k] = f'(r_ab / h)."""
+def _sums(a, h, r, m, start, count, nbr, kid, cnorm, d1):
+    """rho(h) and d rho/dh for particle a at smoothing length h; d1[start[a] + k] = f'(r_ab / h)."""
+    row = start[a]
     inv_h = 1.0 / h
     w = m[a] * shape(kid, 0.0)
     dw = m[a] * shape_dh(kid, 0.0, 2)
     for k in range(count[a]):
         s = r[k] * inv_h
-        mb = m[nbr[a, k]]
+        mb = m[nbr[row + k]]
         w += mb * shape(kid, s)
         dw += mb * shape_dh(kid, s, 2)
-        d1[a, k] = shape_d1(kid, s)
+        d1[row + k] = shape_d1(kid, s)
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
 
 @numba.njit(**DENSITY_JIT)
-def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status, d1):
+def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status, d1):
     """Fill rho, omega and (if variable_h) h for the real particles, in place.
 
     h holds the initial guess on entry; hs is the search length of the neighbour list (h may not exceed
     it: status NEEDS_WIDER_SEARCH asks the caller to rebuild the list). status[a] = CONVERGED,
-    NEEDS_WIDER_SEARCH or NOT_CONVERGED; returns the largest iteration count. d1 (shaped like nbr):
+    NEEDS_WIDER_SEARCH or NOT_CONVERGED; returns the largest iteration count. start, count, nbr: the
+    neighbour rows (neighbours.NeighbourList). d1 (shaped like nbr):
     the kernel slopes at the returned h (see the module docstring).
     """
     iterations = np.zeros(n_real, dtype=np.int64)
     for chunk in prange(SOLVE_CHUNKS):
-        r = np.empty(nbr.shape[1])  # |x_a - x_b| of a row, reused by the chunk's particles
+        longest = 0
         for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
-            _distances(a, x, count, nbr, r)
+            longest = max(longest, count[a])
+        r = np.empty(longest)  # |x_a - x_b| of a row, reused by the chunk's particles
+        for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
+            _distances(a, x, start, count, nbr, r)
             if not variable_h:
-                rho[a], _ = _sums(a, h[a], r, m, count, nbr, kid, cnorm, d1)
+                rho[a], _ = _sums(a, h[a], r, m, start, count, nbr, kid, cnorm, d1)
                 omega[a] = 1.0
                 status[a] = CONVERGED
                 continue
@@ -91,7 +97,7 @@ def solve_density(n_real, x, m, h, hs, count, nbr, kid, cnorm, h_fact, tol, vari
             hi_tried = False
             status[a] = NOT_CONVERGED
             for it in range(MAX_ITERATIONS):
-                rh, drdh = _sums(a, ha, r, m, count, nbr, kid, cnorm, d1)
+                rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, d1)
                 iterations[a] = it + 1
                 f = target / (ha * ha) - rh
                 if f > 0.0:

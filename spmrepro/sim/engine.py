@@ -141,7 +141,7 @@ class Engine:
                 self._d1 = None  # release the old slopes before allocating the new ones
                 self._d1 = np.empty(nl.nbr.shape)
             iterations = _density.solve_density(
-                s.n, x_ext, s.m[parent], s.h, hs, nl.count, nl.nbr, self.physics.kernel.kid, self.cnorm,
+                s.n, x_ext, s.m[parent], s.h, hs, nl.start, nl.count, nl.nbr, self.physics.kernel.kid, self.cnorm,
                 ph.h_fact, ph.density_tolerance, ph.variable_h, s.rho, s.omega, status, self._d1)
             if not (status == _density.NEEDS_WIDER_SEARCH).any():
                 break
@@ -166,7 +166,7 @@ class Engine:
         cs2 = ph.eos.sound_speed2(s.rho, P)
         arrays = dict(x_ext=x_ext, v=s.v, m=s.m, h=s.h, rho=s.rho, omega=s.omega, P=P, cs2=cs2, u=s.u, psi=s.psi,
                       cnorm=self.cnorm, parent=ghosts.parent, flip=ghosts.flip, n_real=n, count=nl.count,
-                      nbr=nl.nbr, d1=self._d1, kid=ph.kernel.kid, xi=ph.xi, gamma=ph.eos.gamma,
+                      start=nl.start, nbr=nl.nbr, d1=self._d1, kid=ph.kernel.kid, xi=ph.xi, gamma=ph.eos.gamma,
                       alpha_v=ph.alpha[0], alpha_b=ph.alpha[1], alpha_u=ph.alpha[2])
         if fx.magnetic:
             arrays["B"] = s.B
@@ -187,7 +187,7 @@ class Engine:
         arrays["partner"] = np.concatenate([np.arange(n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
         if fx.second_order:
             grad = arrays["grad"] = self._buffer("grad", n_ext, N_GRAD)
-            self._loop.gradients(n, tab, nl.count, nl.nbr, self._d1, grad)
+            self._loop.gradients(n, tab, nl.start, nl.count, nl.nbr, self._d1, grad)
             reflect_gradients(n, ghosts.parent, ghosts.flip, grad)
         if self._acc.shape[0] != acc_rows(n):
             self._acc = np.empty((acc_rows(n), self._loop.N_ACC))

@@ -7,10 +7,15 @@ Boundaries are realised by ghost particles appended after the N real ones:
 Corner ghosts are the products of both. Ghosts carry the parent's properties, so the pair loops see a
 plain set of positions and never apply a minimum image.
 
-The neighbour list has one padded row per real particle a: nbr[a, :count[a]] are indices into the
-extended (real + ghost) arrays, chosen with the
-gather-and-scatter criterion r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search
-smoothing length >= h), so every pair sum is symmetric.
+The neighbour list has one row per real particle a: nbr[start[a] : start[a] + count[a]] are indices
+into the extended (real + ghost) arrays, chosen with the gather-and-scatter criterion
+r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search smoothing length >= h), so every
+pair sum is symmetric. The rows lie end to end in one flat array, each with room for its own count at
+the last build plus a few slots (start[a + 1] - start[a]), not padded to the longest row: in the
+512^2 blast wave the longest row grows to ~2.5x the mean (the particles beside the shock, where h
+jumps and the gather-and-scatter criterion takes the larger h), and padded rows, with the kernel slopes
+the density solve keeps in the same layout (12 bytes per slot), held ~1.4 kB per particle of which
+~0.8 kB were padding.
 """
 from __future__ import annotations
 
@@ -25,7 +30,8 @@ from .state import PERIODIC, Box
 
 JIT = dict(cache=True, error_model="numpy")
 MAX_CELL_SPAN = 4  # cells are at least 1/4 of the largest interaction radius
-ROW_SLACK = 4  # spare neighbour slots per row, so a list is rarely rebuilt as the largest count grows
+ROW_SLACK = 8  # spare slots per row beyond its count at the last layout (and count // ROW_SLACK_FRACTION)
+ROW_SLACK_FRACTION = 8
 
 
 @numba.njit(**JIT)
@@ -158,8 +164,10 @@ def _gap(xa, c, lo, cell, nc):
 
 
 @numba.njit(parallel=True, **JIT)
-def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, cap, buf, counts):
-    """Scan the cells a pair could reach from each real particle; the first `cap` hits go to buf[a].
+def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, row_start, buf, counts):
+    """Scan the cells a pair could reach from each real particle; the hits go to its row of buf,
+    buf[row_start[a]:row_start[a + 1]], as many as fit; counts[a] = all hits (a row that did not fit has
+    counts[a] > its room, and the caller lays out the rows again and rescans).
 
     A cell is visited only if it lies within radius * max(hs_a, largest hs in the cell) of a, so
     cells may be smaller than the largest interaction radius (compressed regions stay cheap).
@@ -180,6 +188,8 @@ def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, cap, bu
         ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
         iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
         span = int(math.ceil(radius * max(hsa, hs_max) / cell))
+        row = row_start[a]
+        cap = row_start[a + 1] - row
         c = 0
         for jx in range(max(ix - span, 0), min(ix + span + 1, ncx)):
             gx = _gap(xa, jx, lo[0], cell, ncx)
@@ -195,15 +205,17 @@ def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, cap, bu
                     reach = max(rha, pts[p, 2])
                     if dx * dx + dy * dy < reach * reach and order[p] != a:
                         if c < cap:
-                            buf[a, c] = order[p]
+                            buf[row + c] = order[p]
                         c += 1
         counts[a] = c
 
 
 @dataclass
 class NeighbourList:
-    """Neighbours of the real particles over the extended arrays: nbr[a, :count[a]] (padded rows)."""
+    """Neighbours of the real particles over the extended arrays: row a is
+    nbr[start[a] : start[a] + count[a]]; start (N + 1,) int64, count (N,) int64, nbr flat int32."""
 
+    start: np.ndarray
     count: np.ndarray
     nbr: np.ndarray
 
@@ -211,14 +223,25 @@ class NeighbourList:
     def mean_count(self) -> float:
         return float(self.count.mean()) if self.count.size else 0.0
 
+    def row(self, a: int) -> np.ndarray:
+        return self.nbr[self.start[a]:self.start[a] + self.count[a]]
+
+
+def row_layout(counts: np.ndarray) -> np.ndarray:
+    """start (N + 1,): each row with room for its count plus ROW_SLACK + count // ROW_SLACK_FRACTION slots."""
+    start = np.zeros(counts.size + 1, dtype=np.int64)
+    np.cumsum(counts + ROW_SLACK + counts // ROW_SLACK_FRACTION, out=start[1:])
+    return start
+
 
 def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float,
                     previous: NeighbourList | None = None) -> NeighbourList:
     """All b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles.
 
-    One pass into padded rows; `previous` (the last list) lends its buffer and row width, so a
-    step neither allocates nor page-faults a new list; a row overflow widens the buffer and rescans,
-    and rows left much wider than the largest count are narrowed.
+    One pass into the rows of `previous` (the last list: its layout and buffer are reused, so a step
+    neither allocates nor page-faults a new list). If a row has outgrown its room, or the rows hold
+    far more room than the counts need, the rows are laid out again from the new counts and the
+    cells rescanned; a first call scans once into empty rows to count.
     """
     # per column: numpy's axis-0 reduction of an (N, 2) array is ~10x slower than two column reductions
     lo = np.array([x_ext[:, 0].min(), x_ext[:, 1].min()])
@@ -228,18 +251,19 @@ def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: 
     ncy = max(1, int(span[1] / cell))
     start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
     hmax = _cell_hmax(hs_ext, order, start)
-    if previous is not None and previous.nbr.shape[0] == n_real:
-        counts, buf = previous.count, previous.nbr
-    else:  # a first scan only counts (zero-width rows), then the rows are sized to fit
-        counts, buf = np.empty(n_real, dtype=np.int64), np.empty((n_real, 0), dtype=np.int32)
+    if previous is not None and previous.count.size == n_real:
+        row_start, counts, buf = previous.start, previous.count, previous.nbr
+    else:
+        row_start = np.zeros(n_real + 1, dtype=np.int64)
+        counts, buf = np.empty(n_real, dtype=np.int64), np.empty(0, dtype=np.int32)
+    previous = None
     while True:
-        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, hmax, buf.shape[1], buf, counts)
-        most = int(counts.max()) if n_real else 0
-        if most <= buf.shape[1]:
-            if buf.shape[1] > most + max(3 * ROW_SLACK, most // 4):  # rows far wider than needed: narrow
-                buf = np.ascontiguousarray(buf[:, :most + ROW_SLACK])
-            return NeighbourList(counts, buf)
-        # ~1/8 headroom: a list that keeps growing (a compressing region) is rebuilt only a few times;
-        # the old rows are released before the new ones are allocated (the caller hands over `previous`)
-        previous = buf = None
-        buf = np.empty((n_real, most + max(ROW_SLACK, most // 8)), dtype=np.int32)
+        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, hmax, row_start, buf, counts)
+        fits = bool((counts <= np.diff(row_start)).all())
+        needed = row_layout(counts)
+        if fits and row_start[-1] <= needed[-1] + needed[-1] // 4:
+            return NeighbourList(row_start, counts, buf)
+        # laid out again from the new counts and rescanned; the old rows are released before the new ones
+        # are allocated (the caller hands the last list over)
+        row_start, buf = needed, None
+        buf = np.empty(int(row_start[-1]), dtype=np.int32)

@@ -126,14 +126,15 @@ PACK_ARGS = (
 )
 RATES_ARGS = (
     ("n_real", "int64", "True"), ("tab", F2, "True"), ("grad", F2, "second_order"), ("partner", I1, "True"),
-    ("count", I1, "True"), ("nbr", "int32[:, ::1]", "True"), ("d1", F2, "True"), ("kid", "int64", "True"),
+    ("start", I1, "True"), ("count", I1, "True"), ("nbr", "int32[::1]", "True"), ("d1", F1, "True"),
+    ("kid", "int64", "True"),
     ("xi", "float64", "xi"), ("gamma", "float64", "riemann"), ("alpha_v", "float64", "artificial"),
     ("alpha_b", "float64", "artificial and magnetic"), ("alpha_u", "float64", "artificial and adiabatic"),
     ("acc", F2, "True"), ("dv", F2, "True"), ("db", F2, "magnetic"), ("du", F1, "adiabatic"),
     ("div_B", F1, "magnetic"), ("div_v", F1, "True"), ("vsig", F1, "True"),
 )
-GRADIENT_ARGS = (("n_real", "int64", "True"), ("tab", F2, "True"), ("count", I1, "True"),
-                 ("nbr", "int32[:, ::1]", "True"), ("d1", F2, "True"), ("grad", F2, "True"))
+GRADIENT_ARGS = (("n_real", "int64", "True"), ("tab", F2, "True"), ("start", I1, "True"), ("count", I1, "True"),
+                 ("nbr", "int32[::1]", "True"), ("d1", F1, "True"), ("grad", F2, "True"))
 
 
 def arguments(table, effects: EffectSet) -> list[str]:
@@ -212,9 +213,11 @@ def gradients({gradient_args}):
     """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
 
     A gather over each particle's full neighbour row: the sum uses h_a only, so there is nothing to share
-    between a and b; it needs no per-thread buffers. d1: the kernel slopes f'(r_ab/h_a) of the density solve.
+    between a and b; it needs no per-thread buffers. d1: the kernel slopes f'(r_ab/h_a) of the density solve,
+    in the neighbour rows' layout (row a from start[a]).
     """
     for a in prange(n_real):
+        row = start[a]
         kfa = tab[a, KFAC]
         xa = tab[a, X]
         ya = tab[a, Y]
@@ -231,13 +234,13 @@ def gradients({gradient_args}):
         g6 = 0.0
         g7 = 0.0
         for k in range(count[a]):
-            b = nbr[a, k]
+            b = nbr[row + k]
             dx = xa - tab[b, X]
             dy = ya - tab[b, Y]
             r = math.sqrt(dx * dx + dy * dy)
             if r == 0.0:
                 continue
-            w = tab[b, VOL] * kfa * d1[a, k] / r
+            w = tab[b, VOL] * kfa * d1[row + k] / r
             wx = w * dx
             wy = w * dy
             drho = tab[b, RHO] - rhoa
@@ -275,7 +278,7 @@ def rates({rates_args}):
     image, or -1 for a mirror ghost (the wall's reaction belongs to no particle: the pair is one-sided,
     and the mirror partner computes its own). A pair is taken from the side with the smaller real index;
     periodic images of a particle itself contribute exactly zero and are skipped.
-    d1[a, k]: f'(r_ab/h_a) left by the density solve (only b's side is evaluated here).
+    d1[start[a] + k]: f'(r_ab/h_a) left by the density solve (only b's side is evaluated here).
     """
     for c in prange(PAIR_BLOCKS):
         first = c * n_real // PAIR_BLOCKS
@@ -286,6 +289,7 @@ def rates({rates_args}):
             for i in range(N_ACC):
                 acc[row, i] = 0.0
         for a in range(first, (c + 1) * n_real // PAIR_BLOCKS):
+            nrow = start[a]
             kfa = tab[a, KFAC]
             rhoa = tab[a, RHO]
             ioma = tab[a, INV_OMEGA]
@@ -338,14 +342,14 @@ def rates({rates_args}):
             @end
             vmax = cfa
             for k in range(count[a]):
-                b = nbr[a, k]
+                b = nbr[nrow + k]
                 t = partner[b]
                 if 0 <= t <= a:
                     continue
                 dx = xa - tab[b, X]
                 dy = ya - tab[b, Y]
                 r = math.sqrt(dx * dx + dy * dy)
-                fa = kfa * d1[a, k]  # f'(r/h_a) from the density solve
+                fa = kfa * d1[nrow + k]  # f'(r/h_a) from the density solve
                 fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
                 if (fa == 0.0 and fb == 0.0) or r == 0.0:
                     continue
