@@ -163,6 +163,22 @@ def shape_dh(kid, s, dim):
     return -(dim * shape(kid, s) + s * shape_d1(kid, s))
 
 
+@numba.njit(cache=True, inline="always")
+def shape_slope_dh(kid, s, dim):
+    """(f(s), f'(s), shape_dh(s)) together, the Gaussians' exp(-s^2) taken once (the density solve's sums)."""
+    if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
+        if s >= support_radius(kid):
+            f = 0.0
+            d1 = 0.0
+        else:
+            f = math.exp(-s * s)
+            d1 = -2.0 * s * f
+    else:
+        f = shape(kid, s)
+        d1 = shape_d1(kid, s)
+    return f, d1, -(dim * f + s * d1)
+
+
 @numba.njit(cache=True)
 def _shape_array(kid, s, order):
     out = np.empty(s.size)

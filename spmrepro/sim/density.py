@@ -20,7 +20,7 @@ import numba
 import numpy as np
 from numba import prange
 
-from ..kernels import shape, shape_d1, shape_dh
+from ..kernels import shape, shape_dh, shape_slope_dh
 
 JIT = dict(cache=True, error_model="numpy")
 # The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
@@ -61,9 +61,10 @@ def _sums(a, h, r, m, start, count, nbr, kid, cnorm, d1):
     for k in range(count[a]):
         s = r[k] * inv_h
         mb = m[nbr[row + k]]
-        w += mb * shape(kid, s)
-        dw += mb * shape_dh(kid, s, 2)
-        d1[row + k] = shape_d1(kid, s)
+        f, slope, f_dh = shape_slope_dh(kid, s, 2)
+        w += mb * f
+        dw += mb * f_dh
+        d1[row + k] = slope
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
 
