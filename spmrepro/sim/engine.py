@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import InputError
 from ..kernels import Kernel, get_kernel
 from . import density as _density
-from . import allocator, guards, leapfrog
+from . import guards, leapfrog
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .forces import N_GRAD, STRESS_KINDS, reflect_gradients
 from .guards import GuardError
@@ -107,7 +107,6 @@ class Engine:
     def __init__(self, state: State, box: Box, physics: Physics, rates: Rates | None = None):
         """`rates`: those of the step that produced `state` (a resumed run), so the next step is exactly
         the one the uninterrupted run would take (its rates were evaluated at the predicted v, b, u, psi)."""
-        allocator.keep_large_arrays_on_their_own_pages()
         self.state = state
         self.box = box
         self.physics = physics

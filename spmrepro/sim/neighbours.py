@@ -30,7 +30,7 @@ from .state import PERIODIC, Box
 
 JIT = dict(cache=True, error_model="numpy")
 MAX_CELL_SPAN = 4  # cells are at least 1/4 of the largest interaction radius
-ROW_SLACK = 8  # spare slots per row beyond its count at the last layout (and count // ROW_SLACK_FRACTION)
+ROW_SLACK = 4  # spare slots per row beyond its count at the last layout (and count // ROW_SLACK_FRACTION)
 ROW_SLACK_FRACTION = 8
 
 
