@@ -6,8 +6,12 @@ read the peak resident set (VmHWM). bytes/particle = (peak - baseline) / N: ever
 allocates per particle (state, ghosts, neighbour rows and kernel slopes, the pair table, rates, the
 half-pair accumulator, numpy temporaries).
 
-Usage: python bench/memory.py [--scene gspm-blast] [--n 512] [--threads 2] [--steps 2]
-Prints one line and writes bench/results/memory.json.
+At 2 steps the particles still sit on the lattice and every neighbour row is as long as the mean; as
+the blast runs, the rows beside the shock grow to ~2.5x the mean (h jumps there, and the gather-and-scatter
+criterion takes the larger h), so the default also measures after 300 steps, where a real run's peak is.
+
+Usage: python bench/memory.py [--scene gspm-blast] [--n 512] [--threads 2] [--steps 2 300]
+Prints one line per step count and writes bench/results/memory.json (a list, one entry per step count).
 """
 from __future__ import annotations
 
@@ -58,14 +62,18 @@ def main(argv=None):
     parser.add_argument("--scene", default="gspm-blast")
     parser.add_argument("--n", type=int, default=512)
     parser.add_argument("--threads", type=int, default=2)
-    parser.add_argument("--steps", type=int, default=2)
+    parser.add_argument("--steps", type=int, nargs="+", default=[2, 300])
     parser.add_argument("--output", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
-    r = measure(args.scene, args.n, args.threads, args.steps)
-    print(f"{r['scene']} {r['particles']} particles, {r['threads']} threads: peak {r['peak_bytes'] / 2**20:.0f} MiB, "
-          f"baseline {r['baseline_bytes'] / 2**20:.0f} MiB, {r['bytes_per_particle']:.0f} bytes/particle above it")
+    rows = []
+    for steps in args.steps:
+        r = measure(args.scene, args.n, args.threads, steps)
+        print(f"{r['scene']} {r['particles']} particles, {r['threads']} threads, {steps} steps: peak "
+              f"{r['peak_bytes'] / 2**20:.0f} MiB, baseline {r['baseline_bytes'] / 2**20:.0f} MiB, "
+              f"{r['bytes_per_particle']:.0f} bytes/particle above it", flush=True)
+        rows.append(r)
     args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text(json.dumps(r, indent=2) + "\n")
+    args.output.write_text(json.dumps(rows, indent=2) + "\n")
 
 
 if __name__ == "__main__":
