@@ -469,10 +469,11 @@ def _name(cfg) -> str:
 def _check_memory(n: int, physics: Physics) -> None:
     """Refuse a lattice whose run would not fit in the memory available now (MemAvailable).
 
-    The estimate counts what the engine holds per particle: the padded neighbour rows (int32 index and
-    float64 kernel slope, 12 bytes a slot, pi (R h_fact skin)^2 neighbours + 1/4 headroom) and ~800 bytes
-    of tables (pair table, two steps' rates, state, accumulators, gradients, ghosts). For the 512^2 GSPM
-    blast (truncated Gaussian, h_fact 1.2) that is 1530 bytes, against 1322 measured (README, bench/memory.py).
+    The estimate counts what the engine holds per particle: the neighbour rows (int32 index and float64
+    kernel slope, 12 bytes a slot, pi (R h_fact skin)^2 neighbours + 1/4 for the rows' room and for rows
+    that grow beside shocks) and ~800 bytes of tables (pair table, two steps' rates, state, accumulators,
+    gradients, ghosts). For the 512^2 GSPM blast (truncated Gaussian, h_fact 1.2) that is 1520 bytes, against
+    1335 measured after 300 steps (README, bench/memory.py).
     """
     neighbours = math.pi * (physics.kernel.support * physics.h_fact * physics.search_skin) ** 2
     need = n * (12.0 * 1.25 * neighbours + 800.0)
