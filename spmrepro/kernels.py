@@ -160,7 +160,7 @@ def shape_d2(kid, s):
 @numba.njit(cache=True, inline="always")
 def shape_dh(kid, s, dim):
     """h^(d+1)/C_d * dW/dh = -(d f(s) + s f'(s)), the grad-h derivative's shape."""
-    return -(dim * shape(kid, s) + s * shape_d1(kid, s))
+    return shape_slope_dh(kid, s, dim)[2]
 
 
 @numba.njit(cache=True, inline="always")

@@ -20,7 +20,7 @@ import numba
 import numpy as np
 from numba import prange
 
-from ..kernels import shape, shape_dh, shape_slope_dh
+from ..kernels import shape_slope_dh
 
 JIT = dict(cache=True, error_model="numpy")
 # The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
@@ -56,8 +56,9 @@ def _sums(a, h, r, m, start, count, nbr, kid, cnorm, d1):
     """rho(h) and d rho/dh for particle a at smoothing length h; d1[start[a] + k] = f'(r_ab / h)."""
     row = start[a]
     inv_h = 1.0 / h
-    w = m[a] * shape(kid, 0.0)
-    dw = m[a] * shape_dh(kid, 0.0, 2)
+    f0, _, f0_dh = shape_slope_dh(kid, 0.0, 2)
+    w = m[a] * f0
+    dw = m[a] * f0_dh
     for k in range(count[a]):
         s = r[k] * inv_h
         mb = m[nbr[row + k]]
@@ -79,10 +80,8 @@ def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, to
     the kernel slopes at the returned h (see the module docstring).
     """
     iterations = np.zeros(n_real, dtype=np.int64)
+    longest = count.max() if n_real > 0 else 0
     for chunk in prange(SOLVE_CHUNKS):
-        longest = 0
-        for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
-            longest = max(longest, count[a])
         r = np.empty(longest)  # |x_a - x_b| of a row, reused by the chunk's particles
         for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
             _distances(a, x, start, count, nbr, r)

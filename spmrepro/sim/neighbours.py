@@ -227,10 +227,15 @@ class NeighbourList:
         return self.nbr[self.start[a]:self.start[a] + self.count[a]]
 
 
+def row_room(counts: np.ndarray) -> np.ndarray:
+    """Slots a freshly laid-out row gets: its count plus ROW_SLACK + count // ROW_SLACK_FRACTION."""
+    return counts + ROW_SLACK + counts // ROW_SLACK_FRACTION
+
+
 def row_layout(counts: np.ndarray) -> np.ndarray:
-    """start (N + 1,): each row with room for its count plus ROW_SLACK + count // ROW_SLACK_FRACTION slots."""
+    """start (N + 1,) of rows laid end to end, each with row_room(count) slots."""
     start = np.zeros(counts.size + 1, dtype=np.int64)
-    np.cumsum(counts + ROW_SLACK + counts // ROW_SLACK_FRACTION, out=start[1:])
+    np.cumsum(row_room(counts), out=start[1:])
     return start
 
 
@@ -260,10 +265,10 @@ def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: 
     while True:
         _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, hmax, row_start, buf, counts)
         fits = bool((counts <= np.diff(row_start)).all())
-        needed = row_layout(counts)
-        if fits and row_start[-1] <= needed[-1] + needed[-1] // 4:
+        needed = int(row_room(counts).sum())
+        if fits and row_start[-1] <= needed + needed // 4:
             return NeighbourList(row_start, counts, buf)
         # laid out again from the new counts and rescanned; the old rows are released before the new ones
         # are allocated (the caller hands the last list over)
-        row_start, buf = needed, None
+        row_start, buf = row_layout(counts), None
         buf = np.empty(int(row_start[-1]), dtype=np.int32)
