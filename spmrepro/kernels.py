@@ -22,6 +22,7 @@ import numba
 import numpy as np
 
 from .errors import InputError
+from .tabulated_exp import exp
 
 GAUSSIAN, TRUNCATED_GAUSSIAN, CUBIC, QUINTIC, WENDLAND_C2, WENDLAND_C4 = range(6)
 
@@ -47,7 +48,7 @@ def shape(kid, s):
     if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
         if s >= support_radius(kid):
             return 0.0
-        return math.exp(-s * s)
+        return exp(-s * s)
     if kid == CUBIC:
         if s < 1.0:
             return 1.0 - 1.5 * s * s + 0.75 * s * s * s
@@ -86,7 +87,7 @@ def shape_d1(kid, s):
     if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
         if s >= support_radius(kid):
             return 0.0
-        return -2.0 * s * math.exp(-s * s)
+        return -2.0 * s * exp(-s * s)
     if kid == CUBIC:
         if s < 1.0:
             return -3.0 * s + 2.25 * s * s
@@ -125,7 +126,7 @@ def shape_d2(kid, s):
     if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
         if s >= support_radius(kid):
             return 0.0
-        return (4.0 * s * s - 2.0) * math.exp(-s * s)
+        return (4.0 * s * s - 2.0) * exp(-s * s)
     if kid == CUBIC:
         if s < 1.0:
             return -3.0 + 4.5 * s
@@ -165,18 +166,40 @@ def shape_dh(kid, s, dim):
 
 @numba.njit(cache=True, inline="always")
 def shape_slope_dh(kid, s, dim):
-    """(f(s), f'(s), shape_dh(s)) together, the Gaussians' exp(-s^2) taken once (the density solve's sums)."""
+    """(f(s), f'(s), shape_dh(s)) together, the Gaussians' exp(-s^2) taken once (the density solve's sums).
+
+    The Gaussians' branch is written as selects (exp taken whatever s is), so a loop over it vectorises.
+    """
     if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
-        if s >= support_radius(kid):
-            f = 0.0
-            d1 = 0.0
-        else:
-            f = math.exp(-s * s)
-            d1 = -2.0 * s * f
+        e = exp(-s * s)
+        outside = s >= support_radius(kid)
+        f = 0.0 if outside else e
+        d1 = 0.0 if outside else -2.0 * s * e
     else:
         f = shape(kid, s)
         d1 = shape_d1(kid, s)
     return f, d1, -(dim * f + s * d1)
+
+
+@numba.njit(inline="always")
+def _slope_row(kid, r, inv_h, n, dim, f, d1, d1_at, dh):
+    for k in range(n):
+        f[k], d1[d1_at + k], dh[k] = shape_slope_dh(kid, r[k] * inv_h, dim)
+
+
+@numba.njit(cache=True, inline="always")
+def shape_slope_dh_row(kid, r, inv_h, n, dim, f, d1, d1_at, dh):
+    """shape_slope_dh(kid, r[k] inv_h, dim) for k < n into f[k], d1[d1_at + k], dh[k].
+
+    One loop per Gaussian kernel with the id a constant, so that LLVM drops the other kernels' branches
+    and vectorises the loop (the density solve's rows: most of its time is this exp).
+    """
+    if kid == TRUNCATED_GAUSSIAN:
+        _slope_row(TRUNCATED_GAUSSIAN, r, inv_h, n, dim, f, d1, d1_at, dh)
+    elif kid == GAUSSIAN:
+        _slope_row(GAUSSIAN, r, inv_h, n, dim, f, d1, d1_at, dh)
+    else:
+        _slope_row(kid, r, inv_h, n, dim, f, d1, d1_at, dh)
 
 
 @numba.njit(cache=True)

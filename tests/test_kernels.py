@@ -1,12 +1,14 @@
 """Kernel normalisation, continuity, and derivatives against finite differences (paper eqs 10-12)."""
 import math
 
+import numba
 import numpy as np
 import pytest
 from scipy.integrate import quad
 
 from spmrepro.errors import InputError
-from spmrepro.kernels import KERNELS, get_kernel
+from spmrepro.tabulated_exp import exp
+from spmrepro.kernels import KERNELS, get_kernel, shape_slope_dh, shape_slope_dh_row
 
 BREAKS = {"cubic": (1.0, 2.0), "quintic": (1.0, 2.0, 3.0), "wendland-c2": (2.0,), "wendland-c4": (2.0,)}
 # Truncated Gaussian loses the weight beyond s = 3.1 and is not renormalised: 1 - integral = tail.
@@ -90,3 +92,73 @@ def test_scaling_with_h(name):
 def test_unknown_kernel_names_the_value():
     with pytest.raises(InputError, match="kernel.*'spline'"):
         get_kernel("spline")
+
+
+# -- the tabulated exp the Gaussians use (spmrepro/tabulated_exp.py) ------------------------------------
+@numba.njit
+def _exp_loop(xs, out):
+    for i in range(xs.size):
+        out[i] = exp(xs[i])
+
+
+def _exp_array(xs):
+    out = np.empty_like(xs)
+    _exp_loop(xs, out)
+    return out
+
+
+def _glibc_fma_exp() -> bool:
+    """math.exp is glibc >= 2.28's exp in its FMA build (what tabulated_exp reproduces)."""
+    import platform
+
+    libc, version = platform.libc_ver()
+    try:
+        flags = open("/proc/cpuinfo").read()
+    except OSError:
+        return False
+    return (libc == "glibc" and tuple(int(v) for v in version.split(".")[:2]) >= (2, 28)
+            and platform.machine() == "x86_64" and " fma " in flags)
+
+
+@pytest.mark.skipif(not _glibc_fma_exp(), reason="math.exp is not glibc's FMA exp on this machine")
+def test_tabulated_exp_is_glibc_exp_bit_for_bit():
+    # the kernels' range (-s^2, s < 6 for the full Gaussian), densely, and glibc's whole table path |x| < 512
+    rng = np.random.default_rng(7)
+    xs = np.concatenate([-np.linspace(0.0, 40.0, 1_000_001), rng.uniform(-511.9, 511.9, 500_000),
+                         rng.uniform(-1e-3, 1e-3, 100_000), [0.0, -0.0, 5e-324, -1e-300]])
+    want = np.array([math.exp(x) for x in xs])
+    got = _exp_array(xs)
+    bad = np.flatnonzero(got.view(np.uint64) != want.view(np.uint64))
+    assert bad.size == 0, f"{bad.size} differ, first at x = {xs[bad[0]]!r}"
+
+
+def test_tabulated_exp_error_is_within_its_bound():
+    """The algorithm's bound (optimized-routines exp.c): 0.5 + 1.11/N ulp + polynomial error < 0.51 ulp."""
+    from decimal import Decimal, localcontext
+
+    rng = np.random.default_rng(8)
+    xs = np.concatenate([-rng.uniform(0.0, 40.0, 3000), rng.uniform(-511.0, 511.0, 1000)])
+    got = _exp_array(xs)
+    with localcontext() as ctx:
+        ctx.prec = 40
+        worst = max(abs(float((Decimal(g) - Decimal(x).exp()) / Decimal(math.ulp(g)))) for x, g in zip(xs, got))
+    assert worst < 0.51
+
+
+@numba.njit
+def _row_and_scalar(kid, r, inv_h):
+    n = r.size
+    f, d1, dh = np.empty(n), np.zeros(n + 3), np.empty(n)
+    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, 3, dh)
+    g = np.empty((n, 3))
+    for k in range(n):
+        g[k, 0], g[k, 1], g[k, 2] = shape_slope_dh(kid, r[k] * inv_h, 2)
+    return f, d1[3:], dh, g
+
+
+@pytest.mark.parametrize("name", sorted(KERNELS))
+def test_slope_row_is_the_scalar_function(name):
+    k = get_kernel(name)
+    r = np.linspace(0.0, 1.3 * k.support, 997)
+    f, d1, dh, g = _row_and_scalar(k.kid, r, 1.0 / 1.1)
+    assert np.array_equal(f, g[:, 0]) and np.array_equal(d1, g[:, 1]) and np.array_equal(dh, g[:, 2])

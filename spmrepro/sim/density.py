@@ -20,7 +20,7 @@ import numba
 import numpy as np
 from numba import prange
 
-from ..kernels import shape_slope_dh
+from ..kernels import shape_slope_dh, shape_slope_dh_row
 
 JIT = dict(cache=True, error_model="numpy")
 # The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
@@ -52,20 +52,23 @@ def _distances(a, x, start, count, nbr, r):
 
 
 @numba.njit(inline="always")
-def _sums(a, h, r, m, start, count, nbr, kid, cnorm, d1):
-    """rho(h) and d rho/dh for particle a at smoothing length h; d1[start[a] + k] = f'(r_ab / h)."""
+def _sums(a, h, r, m, start, count, nbr, kid, cnorm, d1, f, f_dh):
+    """rho(h) and d rho/dh for particle a at smoothing length h; d1[start[a] + k] = f'(r_ab / h).
+
+    The kernel values of the row first (a loop that vectorises: kernels.shape_slope_dh_row), then the
+    two sums in neighbour order. f, f_dh: scratch rows.
+    """
     row = start[a]
+    n = count[a]
     inv_h = 1.0 / h
+    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, row, f_dh)
     f0, _, f0_dh = shape_slope_dh(kid, 0.0, 2)
     w = m[a] * f0
     dw = m[a] * f0_dh
-    for k in range(count[a]):
-        s = r[k] * inv_h
+    for k in range(n):
         mb = m[nbr[row + k]]
-        f, slope, f_dh = shape_slope_dh(kid, s, 2)
-        w += mb * f
-        dw += mb * f_dh
-        d1[row + k] = slope
+        w += mb * f[k]
+        dw += mb * f_dh[k]
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
 
@@ -83,10 +86,12 @@ def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, to
     longest = count.max() if n_real > 0 else 0
     for chunk in prange(SOLVE_CHUNKS):
         r = np.empty(longest)  # |x_a - x_b| of a row, reused by the chunk's particles
+        w_row = np.empty(longest)  # its kernel values and h-derivatives
+        dh_row = np.empty(longest)
         for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
             _distances(a, x, start, count, nbr, r)
             if not variable_h:
-                rho[a], _ = _sums(a, h[a], r, m, start, count, nbr, kid, cnorm, d1)
+                rho[a], _ = _sums(a, h[a], r, m, start, count, nbr, kid, cnorm, d1, w_row, dh_row)
                 omega[a] = 1.0
                 status[a] = CONVERGED
                 continue
@@ -97,7 +102,7 @@ def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, to
             hi_tried = False
             status[a] = NOT_CONVERGED
             for it in range(MAX_ITERATIONS):
-                rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, d1)
+                rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, d1, w_row, dh_row)
                 iterations[a] = it + 1
                 f = target / (ha * ha) - rh
                 if f > 0.0:

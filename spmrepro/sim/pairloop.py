@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numba
 
-from .. import kernels
+from .. import kernels, tabulated_exp
 from . import density, forces, riemann
 
 PAIR_BLOCKS = 2  # blocks of the half-pair scatter: up to 2 threads share the pair loop (memory: 1.5 N rows)
@@ -653,7 +653,7 @@ def source(effects: EffectSet) -> str:
 def _code_digest() -> str:
     """Digest of everything a generated module compiles: this template and the term modules' source."""
     h = hashlib.sha256()
-    for module in (sys.modules[__name__], forces, riemann, kernels, density):
+    for module in (sys.modules[__name__], forces, riemann, kernels, tabulated_exp, density):
         h.update(inspect.getsource(module).encode())
     h.update(numba.__version__.encode())
     return h.hexdigest()[:12]
