@@ -150,3 +150,27 @@ def test_guard_catches_nan():
     eng.rates.db[5, 1] = math.nan
     with pytest.raises(GuardError, match=r"particle 5: B/rho is not finite"):
         eng.step()
+
+
+@pytest.mark.parametrize("field, value, problem", [("rho", 0.0, 0), ("h", -1.0, 1), ("u", 0.0, 2), ("b", math.inf, 3),
+                                                    ("psi", math.nan, 4), ("x", math.nan, 5), ("v", -math.inf, 6)])
+def test_guards_fast_pass_agrees_with_the_ordered_scan(field, value, problem):
+    from spmrepro.sim.guards import all_sound, first_bad
+
+    s = disturbed_state(n=8)
+    arrays = lambda: (s.rho, s.h, s.u, True, s.b, s.psi, s.x, s.v)  # noqa: E731
+    assert all_sound(*arrays()) and first_bad(*arrays()) == (-1, -1)
+    getattr(s, field).reshape(s.n, -1)[37, -1] = value
+    assert not all_sound(*arrays()) and first_bad(*arrays()) == (37, problem)
+
+
+def test_periodic_wrap_is_numpys_floored_remainder():
+    from spmrepro.sim.leapfrog import wrap_axis
+
+    rng = np.random.default_rng(3)
+    x = rng.uniform(-0.5, 0.5, (4000, 2))
+    x[::7, 0] += rng.uniform(-3.0, 3.0, x[::7].shape[0])  # outside the box, on either side, by several lengths
+    x[:6, 0] = [-0.5, 0.5, np.nextafter(0.5, 0.0), np.nextafter(-0.5, -1.0), -0.0, 1.5]
+    want = -0.5 + np.mod(x[:, 0] + 0.5, 1.0)
+    wrap_axis(x, 0, -0.5, 1.0)
+    assert np.array_equal(x[:, 0].view(np.uint64), want.view(np.uint64))

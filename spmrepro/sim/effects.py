@@ -9,7 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
+from numba import prange
 
 from ..errors import InputError
 
@@ -69,7 +71,17 @@ class Cleaning:
             raise InputError(f"physics.cleaning.sigma: must be non-negative, got {self.sigma!r}")
 
     def dpsi_dt(self, psi, c_h, h, div_B, div_v):
-        return -c_h * c_h * div_B - psi * self.sigma * c_h / h - 0.5 * psi * div_v
+        return _dpsi_dt(psi, c_h, self.sigma, h, div_B, div_v)
+
+
+@numba.njit(parallel=True, cache=True, error_model="numpy")
+def _dpsi_dt(psi, c_h, sigma, h, div_B, div_v):
+    """-c_h^2 div B - psi sigma c_h / h - psi div v / 2, in numpy's order of operations (one pass)."""
+    out = np.empty_like(psi)
+    wave = -c_h * c_h
+    for i in prange(psi.size):
+        out[i] = wave * div_B[i] - psi[i] * sigma * c_h / h[i] - 0.5 * psi[i] * div_v[i]
+    return out
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ import math
 
 import numba
 import numpy as np
+from numba import prange
 
 JIT = dict(cache=True, error_model="numpy")
 
@@ -53,9 +54,24 @@ def first_bad(rho, h, u, check_u, b, psi, x, v):
     return -1, -1
 
 
+@numba.njit(parallel=True, **JIT)
+def all_sound(rho, h, u, check_u, b, psi, x, v):
+    """True if no particle fails a check of first_bad (one parallel pass; first_bad names the culprit)."""
+    bad = 0
+    for i in prange(rho.size):
+        sound = (rho[i] > 0.0 and h[i] > 0.0 and (u[i] > 0.0 or not check_u) and math.isfinite(b[i, 0])
+                 and math.isfinite(b[i, 1]) and math.isfinite(psi[i]) and math.isfinite(x[i, 0])
+                 and math.isfinite(x[i, 1]) and math.isfinite(v[i, 0]) and math.isfinite(v[i, 1]))
+        bad += 0 if sound else 1
+    return bad == 0
+
+
 def check(state, adiabatic: bool) -> None:
     """Raise GuardError naming step, time and the first bad particle."""
-    i, problem = first_bad(state.rho, state.h, state.u, adiabatic, state.b, state.psi, state.x, state.v)
+    arrays = (state.rho, state.h, state.u, adiabatic, state.b, state.psi, state.x, state.v)
+    if all_sound(*arrays):
+        return
+    i, problem = first_bad(*arrays)
     if i >= 0:
         values = {0: state.rho, 1: state.h, 2: state.u, 3: state.b, 4: state.psi, 5: state.x, 6: state.v}[problem]
         raise GuardError(f"step {state.step}, t = {state.t:.6g}: particle {i}: {PROBLEMS[problem]} "

@@ -11,22 +11,37 @@ import math
 
 import numba
 import numpy as np
+from numba import prange
 
 JIT = dict(cache=True, error_model="numpy")
+PAR_JIT = dict(JIT, parallel=True)  # elementwise loops: the same operations on any number of threads
 
 
-@numba.njit(**JIT)
+@numba.njit(**PAR_JIT)
 def drift(x, v, a, dt, half_dt2):
     """x += dt v + (dt^2/2) a (spec §8 predictor for positions)."""
-    for i in range(x.shape[0]):
+    for i in prange(x.shape[0]):
         for j in range(x.shape[1]):
             x[i, j] += dt * v[i, j] + half_dt2 * a[i, j]
 
 
-@numba.njit(**JIT)
+@numba.njit(**PAR_JIT)
 def wrap_axis(x, axis, lo, length):
-    """x[:, axis] = lo + numpy.mod(x[:, axis] - lo, length): numpy's floored remainder (npy_divmod)."""
-    for i in range(x.shape[0]):
+    """x[:, axis] = lo + numpy.mod(x[:, axis] - lo, length): numpy's floored remainder (npy_divmod).
+
+    For 0 <= d = x - lo < length the remainder is d itself (fmod is exact): a first pass does those, and
+    fmod is called only for the particles outside, in a second pass (inside the first loop LLVM would
+    call it for every particle: it computes both sides of the select).
+    """
+    n = x.shape[0]
+    outside = np.zeros(n, dtype=np.bool_)
+    for i in prange(n):
+        d = x[i, axis] - lo
+        if 0.0 <= d < length:
+            x[i, axis] = lo + d
+        else:
+            outside[i] = True
+    for i in np.flatnonzero(outside):
         d = x[i, axis] - lo
         r = np.fmod(d, length)
         if r != 0.0:
@@ -37,30 +52,30 @@ def wrap_axis(x, axis, lo, length):
         x[i, axis] = lo + r
 
 
-@numba.njit(**JIT)
+@numba.njit(**PAR_JIT)
 def kick(q, rate, dt):
     """q += dt rate (the predictor q* = q + dt qdot), q and rate of one shape, flattened."""
     qf = q.reshape(-1)
     rf = rate.reshape(-1)
-    for i in range(qf.size):
+    for i in prange(qf.size):
         qf[i] += dt * rf[i]
 
 
-@numba.njit(**JIT)
+@numba.njit(**PAR_JIT)
 def correct(q, old, rate0, rate1, half_dt):
     """q = old + (dt/2) (rate0 + rate1) (the corrector)."""
     qf = q.reshape(-1)
     of = old.reshape(-1)
     r0 = rate0.reshape(-1)
     r1 = rate1.reshape(-1)
-    for i in range(qf.size):
+    for i in prange(qf.size):
         qf[i] = of[i] + half_dt * (r0[i] + r1[i])
 
 
-@numba.njit(**JIT)
+@numba.njit(**PAR_JIT)
 def predict_h(h, div_v, half_dt):
     """h *= 1 + (dt/2) div v (the smoothing length's predictor, d ln h/dt = -div v / d with d = 2)."""
-    for i in range(h.size):
+    for i in prange(h.size):
         h[i] *= 1.0 + half_dt * div_v[i]
 
 

@@ -32,6 +32,7 @@ JIT = dict(cache=True, error_model="numpy")
 MAX_CELL_SPAN = 4  # cells are at least 1/4 of the largest interaction radius
 ROW_SLACK = 4  # spare slots per row beyond its count at the last layout (and count // ROW_SLACK_FRACTION)
 ROW_SLACK_FRACTION = 8
+GHOST_CHUNKS = 64  # blocks of consecutive particles whose images are found in parallel
 
 
 @numba.njit(**JIT)
@@ -63,35 +64,45 @@ def _axis_images(xa, lo, hi, kind, width, out_c, out_flip):
     return k
 
 
-@numba.njit(**JIT)
-def _ghosts(x, lo, hi, kinds, width, count_only, parent, gx, flip):
+@numba.njit(parallel=True, **JIT)
+def _ghosts(x, lo, hi, kinds, width, chunk_first, parent, gx, flip):
+    """The images of GHOST_CHUNKS blocks of consecutive particles, in parallel; returns each block's count.
+
+    Block c writes its images from index chunk_first[c] on, or only counts them if chunk_first[c] < 0
+    (make_ghosts counts first, then fills). The images follow their particle's index, so the ghosts come
+    in the same order on any number of threads."""
     n = x.shape[0]
     maxk = 3
     for axis in range(2):
         if kinds[axis] == PERIODIC:
             maxk = max(maxk, 2 * int(math.ceil(width / (hi[axis] - lo[axis]))) + 1)
-    cx = np.empty(maxk)
-    fx = np.empty(maxk, dtype=np.int8)
-    cy = np.empty(maxk)
-    fy = np.empty(maxk, dtype=np.int8)
-    g = 0
-    for a in range(n):
-        if lo[0] + width <= x[a, 0] < hi[0] - width and lo[1] + width <= x[a, 1] < hi[1] - width:
-            continue  # deep inside: no image reaches the box
-        kx = _axis_images(x[a, 0], lo[0], hi[0], kinds[0], width, cx, fx)
-        ky = _axis_images(x[a, 1], lo[1], hi[1], kinds[1], width, cy, fy)
-        for i in range(kx):
-            for j in range(ky):
-                if i == 0 and j == 0:
-                    continue
-                if not count_only:
-                    parent[g] = a
-                    gx[g, 0] = cx[i]
-                    gx[g, 1] = cy[j]
-                    flip[g, 0] = fx[i]
-                    flip[g, 1] = fy[j]
-                g += 1
-    return g
+    counts = np.zeros(GHOST_CHUNKS, dtype=np.int64)
+    for c in prange(GHOST_CHUNKS):
+        cx = np.empty(maxk)
+        fx = np.empty(maxk, dtype=np.int8)
+        cy = np.empty(maxk)
+        fy = np.empty(maxk, dtype=np.int8)
+        g = chunk_first[c]
+        found = 0
+        for a in range(c * n // GHOST_CHUNKS, (c + 1) * n // GHOST_CHUNKS):
+            if lo[0] + width <= x[a, 0] < hi[0] - width and lo[1] + width <= x[a, 1] < hi[1] - width:
+                continue  # deep inside: no image reaches the box
+            kx = _axis_images(x[a, 0], lo[0], hi[0], kinds[0], width, cx, fx)
+            ky = _axis_images(x[a, 1], lo[1], hi[1], kinds[1], width, cy, fy)
+            for i in range(kx):
+                for j in range(ky):
+                    if i == 0 and j == 0:
+                        continue
+                    if g >= 0:
+                        parent[g] = a
+                        gx[g, 0] = cx[i]
+                        gx[g, 1] = cy[j]
+                        flip[g, 0] = fx[i]
+                        flip[g, 1] = fy[j]
+                        g += 1
+                    found += 1
+        counts[c] = found
+    return counts
 
 
 @dataclass
@@ -112,14 +123,16 @@ def make_ghosts(x: np.ndarray, box: Box, width: float) -> Ghosts:
     lo = np.array(box.lo, dtype=float)
     hi = np.array(box.hi, dtype=float)
     kinds = np.array(box.boundary, dtype=np.int64)
-    dummy_i = np.empty(0, dtype=np.int64)
-    dummy_x = np.empty((0, 2))
-    dummy_f = np.empty((0, 2), dtype=np.int8)
-    g = _ghosts(x, lo, hi, kinds, width, True, dummy_i, dummy_x, dummy_f)
+    counting = np.full(GHOST_CHUNKS, -1, dtype=np.int64)  # chunk_first < 0: count only
+    counts = _ghosts(x, lo, hi, kinds, width, counting, np.empty(0, dtype=np.int64), np.empty((0, 2)),
+                     np.empty((0, 2), dtype=np.int8))
+    first = np.zeros(GHOST_CHUNKS, dtype=np.int64)
+    np.cumsum(counts[:-1], out=first[1:])
+    g = int(counts.sum())
     parent = np.empty(g, dtype=np.int64)
     gx = np.empty((g, 2))
     flip = np.empty((g, 2), dtype=np.int8)
-    _ghosts(x, lo, hi, kinds, width, False, parent, gx, flip)
+    _ghosts(x, lo, hi, kinds, width, first, parent, gx, flip)
     return Ghosts(parent, gx, flip)
 
 
