@@ -62,3 +62,26 @@ def test_no_particle_ever_leaves_a_walled_box(flow):
         assert np.all((s.x[:, 0] >= 0.0) & (s.x[:, 0] <= 1.0)), f"a particle left the box at step {s.step}"
         closest = min(closest, s.x[:, 0].min(), 1.0 - s.x[:, 0].max())
     assert np.all(np.isfinite(s.v)) and closest < 0.5 / 32  # the flow did reach a wall
+
+
+@pytest.mark.parametrize("stress", ["central", "artificial", "riemann"])
+def test_walls_conserve_tangential_momentum_with_an_oblique_field(stress):
+    """The mirror ghosts are the MHD state's mirror image (tangential B and psi reversed, B a pseudovector),
+    so every wall pair (a, b') has its mirror (b, a') with the opposite tangential force: at xi = 0 the
+    y-momentum is conserved to round-off. With B copied unchanged ([NDS]) the walls push the gas along
+    themselves in proportion to B_x B_y: 1e-2 of sum m|v_y| after these 10 steps (docs/as-built.md "Walls")."""
+    from spmrepro.sim.effects import Adiabatic, Cleaning
+
+    box = Box((0.0, 0.0), (1.0, 1.0), (WALL, PERIODIC))
+    rng = np.random.default_rng(4)
+    s = uniform_state(box, (16, 16), 1.0, 1.2, B_hl=(1.0, 0.5), u0=1.5)
+    s.x = np.clip(s.x + 0.1 / 16 * rng.standard_normal(s.x.shape), 0.01, 0.99)
+    s.v += 0.1 * rng.standard_normal(s.v.shape)
+    s.b += 0.1 * rng.standard_normal(s.b.shape)
+    s.psi += 0.1 * rng.standard_normal(s.n)
+    eng = Engine(s, box, Physics(stress=stress, xi=0.0, eos=Adiabatic(1.4), cleaning=Cleaning()))
+    p0, scale = (s.m * s.v[:, 1]).sum(), (s.m * np.abs(s.v[:, 1])).sum()
+    for _ in range(10):
+        eng.step()
+    # round-off: ~1e-16 per pair term, a few hundred terms per particle and step, partly cancelling
+    assert abs((s.m * s.v[:, 1]).sum() - p0) < 1e-13 * scale

@@ -3,7 +3,8 @@
 Boundaries are realised by ghost particles appended after the N real ones:
   periodic axis -> shifted copies (every image within the search width, so a box thinner than the
                    kernel support, e.g. a strip a few rows high, is handled exactly);
-  wall axis     -> mirror images about the wall (normal velocity reversed; spec §9, [NDS] ibound=2).
+  wall axis     -> mirror images about the wall (spec §9, [NDS] ibound=2); the pair table reverses their
+                   normal velocity, tangential B and psi (pairloop.pack).
 Corner ghosts are the products of both. Ghosts carry the parent's properties, so the pair loops see a
 plain set of positions and never apply a minimum image.
 

@@ -160,8 +160,9 @@ TEMPLATE = '''
 def pack({pack_args}):
     """Fill the pair-loop table tab (N_ext, N_COL) from the real particles' arrays.
 
-    Rows past the N real ones are ghosts: the parent's row, with the ghost's position and the velocity
-    component normal to a mirror wall reversed.
+    Rows past the N real ones are ghosts: the parent's row, with the ghost's position, and for a mirror
+    wall the velocity's normal component, B's tangential component and psi reversed (a mirror image of the
+    MHD state: B a pseudovector, div B and so psi odd; docs/as-built.md "Walls").
     """
     n = m.size
     for i in prange(x_ext.shape[0]):
@@ -190,8 +191,8 @@ def pack({pack_args}):
         tab[i, CS2] = cs2[a]
         @end
         @if magnetic
-        tab[i, BX] = B[a, 0]
-        tab[i, BY] = B[a, 1]
+        tab[i, BX] = sy * B[a, 0]
+        tab[i, BY] = sx * B[a, 1]
         @end
         @if riemann and magnetic
         tab[i, SQRT_RHO] = math.sqrt(rho[a])
@@ -200,7 +201,7 @@ def pack({pack_args}):
         tab[i, U] = u[a]
         @end
         @if cleaning
-        tab[i, PSI] = psi[a]
+        tab[i, PSI] = sx * sy * psi[a]
         @end
         @if second_order
         tab[i, VOL] = m[a] / rho[a]
