@@ -80,9 +80,8 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
     # at most t = 20: the drag (per step) makes the relaxation diffusive, e-folding in t ~ 6 at beta = 0.01
-    # (bulk residual of xi = 1/2: 14.5 % at t = 5, 1.4 % at t = 20), and max|v| < 1e-3 was not reached by
-    # then (beta = 0.01, xi = 1/2): the outer, thin gas keeps drifting in y at ~0.015 (summary.json says which
-    # end a run reached; docs/as-built.md).
+    # (bulk residual of xi = 1/2 at beta = 0.01: 1.4 % at t = 20, max|v| still 3.4e-3); only xi = 1, beta = 0.1
+    # reaches max|v| < 1e-3 before (t = 17.2) (summary.json says which end a run reached; docs/as-built.md).
     # Mean spacing 0.04 (the scene file's spec CHOICE 0.02, 5000 particles, costs ~8x: 4x the particles,
     # 2x the steps)
     set: {run.t_end: 20.0, particles.settled.count: [100, 12]}

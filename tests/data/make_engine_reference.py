@@ -13,6 +13,14 @@ pulse, ..."), the last commit before the pair loop was assembled from effects th
     git worktree add /tmp/ref2 18ec754 && cd /tmp/ref2 && cp .../tests/data/make_engine_reference.py tests/data/ \
         && NUMBA_NUM_THREADS=1 python tests/data/make_engine_reference.py --experiments
 
+The scenes with walls and a magnetic field (riemann-first-order-walls, artificial-blast-walls and the
+hydrostatic experiment) were stepped again from their stored initial states when the mirror ghosts got the
+MHD state's mirror parity (tangential B and psi reversed; an intended change of results, session 5,
+docs/as-built.md "Walls"), with the code of that commit, on one thread:
+
+    NUMBA_NUM_THREADS=1 python tests/data/make_engine_reference.py --restep riemann-first-order-walls \
+        artificial-blast-walls hydrostatic
+
 tests/test_sim_regression.py builds each stored scene with today's code, starts it from the stored initial
 state, takes the same number of steps and compares every array. Each scene is 16^2 particles and
 STEPS steps, so that shocks, walls, the second-order limiter and the density iteration are all exercised.
@@ -110,7 +118,35 @@ STATE = ("x", "v", "b", "u", "psi", "rho", "h", "omega", "m")
 RATES = ("dv", "db", "du", "dpsi", "div_B", "div_v", "vsig")
 
 
+def restep(names):
+    """Step the named stored scenes again from their stored initial states with this code (as
+    tests/test_sim_regression.py does) and replace their final states, rates and time steps."""
+    from spmrepro.sim.state import State
+
+    for path in (Path(__file__).with_name("engine_reference.npz"), Path(__file__).with_name("experiment_reference.npz")):
+        with np.load(path) as data:
+            arrays = {k: data[k] for k in data.files}
+        for name in names:
+            if f"{name}/scene" not in arrays:
+                continue
+            cfg = json.loads(str(arrays[f"{name}/scene"]))
+            cfg["physics"]["stress"] = cfg["physics"].pop("dissipation")
+            scene = build_scene(cfg)
+            initial = {k: arrays[f"{name}/initial_{k}"].copy() for k in STATE}
+            eng = Engine(State(**initial), scene.box, scene.physics)
+            arrays[f"{name}/dt"] = np.array([eng.step() for _ in range(STEPS)])
+            for k in STATE:
+                arrays[f"{name}/final_{k}"] = getattr(eng.state, k)
+            for k in RATES:
+                if getattr(eng.rates, k) is not None:  # an array the effect set does not have stays the stored zeros
+                    arrays[f"{name}/rates_{k}"] = getattr(eng.rates, k)
+        np.savez_compressed(path, **arrays)
+
+
 def main():
+    if "--restep" in sys.argv:
+        restep(sys.argv[sys.argv.index("--restep") + 1:])
+        return
     experiments = "--experiments" in sys.argv
     arrays = {}
     for cfg in EXPERIMENTS if experiments else SCENES:
