@@ -36,7 +36,6 @@ C2 = float.fromhex("0x1.ffffffffffdbdp-2")
 C3 = float.fromhex("0x1.555555555543cp-3")
 C4 = float.fromhex("0x1.55555cf172b91p-5")
 C5 = float.fromhex("0x1.1111167a4d017p-7")
-VALID = 512.0  # |x| below this: the table path is the whole of glibc's exp
 
 
 def _bits(x: float) -> int:

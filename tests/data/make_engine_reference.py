@@ -123,7 +123,16 @@ def restep(names):
     tests/test_sim_regression.py does) and replace their final states, rates and time steps."""
     from spmrepro.sim.state import State
 
-    for path in (Path(__file__).with_name("engine_reference.npz"), Path(__file__).with_name("experiment_reference.npz")):
+    paths = (Path(__file__).with_name("engine_reference.npz"), Path(__file__).with_name("experiment_reference.npz"))
+    stored = set()
+    for path in paths:
+        with np.load(path) as data:
+            stored |= {k.split("/")[0] for k in data.files}
+    unknown = [name for name in names if name not in stored]
+    if unknown or not names:
+        sys.exit(f"make_engine_reference: --restep: no stored scene named {', '.join(unknown) or '(none given)'}; "
+                 f"stored: {', '.join(sorted(stored))}")
+    for path in paths:
         with np.load(path) as data:
             arrays = {k: data[k] for k in data.files}
         for name in names:
