@@ -128,3 +128,47 @@ def test_parallel_jobs_compile_an_effect_set_once(tmp_path):
     assert all(job.returncode == 0 for job in jobs)
     assert sorted(counts) == [(0, 1), (1, 0)], counts
     assert len(list(tmp_path.glob("pairloop_*.py"))) == 1
+
+
+def _numba_callees(func):
+    """The numba functions a numba function's Python source calls by a global name."""
+    from numba.core.registry import CPUDispatcher
+
+    code = func.py_func.__code__
+    names = set(code.co_names)
+    for const in code.co_consts:  # nested code (comprehensions) keeps its own names
+        if hasattr(const, "co_names"):
+            names |= set(const.co_names)
+    for name in sorted(names):
+        obj = func.py_func.__globals__.get(name)
+        if isinstance(obj, CPUDispatcher):
+            yield name, obj
+
+
+@pytest.mark.parametrize("effects", [FULL.effects, Physics(stress="central", magnetic=False).effects,
+                                     Physics(eos=Adiabatic(1.4), **ART).effects], ids=lambda fx: fx.name)
+def test_the_fastmath_loops_call_only_inlined_functions(effects):
+    """Every numba function a generated loop reaches is inline="always", so it is compiled into the loop
+    with the loop's own flags. A callee compiled on its own would (a) take the fastmath flags of the first
+    caller that compiled it, and numba caches that machine code for every later caller; and (b) be linked
+    either from fresh IR, which LLVM may inline (and then it contracts the loop's own multiply-adds
+    differently), or from the cache, which it cannot: results would depend on which process compiled what
+    first (docs/as-built.md "Memory": du moved at 1e-15 in session 6's trial)."""
+    import ast
+    import importlib
+
+    seen, todo = set(), []
+    for node in ast.walk(ast.parse(source(effects))):
+        if isinstance(node, ast.ImportFrom) and node.module.startswith("spmrepro"):
+            module = importlib.import_module(node.module)
+            todo += [(alias.name, getattr(module, alias.name)) for alias in node.names]
+    todo = [(name, obj) for name, obj in todo if hasattr(obj, "py_func")]
+    assert todo, "the generated module imports no numba functions: the test looks at nothing"
+    while todo:
+        name, func = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        assert func.targetoptions.get("inline") == "always", f"{name} is called from a fastmath loop but not inlined"
+        todo += list(_numba_callees(func))
+    assert {"shape_d1", "exp", "reconstruct"} & seen
