@@ -4,6 +4,8 @@ For every effect, a physics without it has no array for it (Rates, the particle 
 accumulator) and its generated loop does not call the term; a hydrodynamic run equals the MHD loop at
 B = 0 to round-off; the generated module is compiled once however many jobs ask for it at once.
 """
+import ast
+import importlib
 import json
 import os
 import subprocess
@@ -153,10 +155,7 @@ def test_the_fastmath_loops_call_only_inlined_functions(effects):
     caller that compiled it, and numba caches that machine code for every later caller; and (b) be linked
     either from fresh IR, which LLVM may inline (and then it contracts the loop's own multiply-adds
     differently), or from the cache, which it cannot: results would depend on which process compiled what
-    first (docs/as-built.md "Memory": du moved at 1e-15 in session 6's trial)."""
-    import ast
-    import importlib
-
+    first (docs/as-built.md "Not keeping the kernel slopes": du moved at 1e-15 in session 6's trial)."""
     seen, todo = set(), []
     for node in ast.walk(ast.parse(source(effects))):
         if isinstance(node, ast.ImportFrom) and node.module.startswith("spmrepro"):
@@ -171,4 +170,4 @@ def test_the_fastmath_loops_call_only_inlined_functions(effects):
         seen.add(name)
         assert func.targetoptions.get("inline") == "always", f"{name} is called from a fastmath loop but not inlined"
         todo += list(_numba_callees(func))
-    assert {"shape_d1", "exp", "reconstruct"} & seen
+    assert "exp" in seen  # reached only through shape_d1: the walk follows callees, not just the imports
