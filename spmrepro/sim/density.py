@@ -7,10 +7,10 @@ kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or
 replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS.
 Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
 
-The sums also leave the kernel slope f'(r_ab/h_a) of every neighbour at the final h_a in `d1`
-(the row layout of the neighbour list), so the gradient and force loops reuse it instead of
-re-evaluating the kernel (for the Gaussians: an exp per pair side). The distances r_ab do not change
-while h_a is iterated, so each row's are computed once into a scratch row (bit-identical sums).
+The distances r_ab do not change while h_a is iterated, so each row's are computed once into a
+scratch row (bit-identical sums). The kernel slopes are not kept: the gradient and force loops take
+their own (8 bytes per neighbour slot, a third of a particle's memory; docs/as-built.md "Not keeping
+the kernel slopes").
 """
 from __future__ import annotations
 
@@ -52,16 +52,16 @@ def _distances(a, x, start, count, nbr, r):
 
 
 @numba.njit(inline="always")
-def _sums(a, h, r, m, start, count, nbr, kid, cnorm, d1, f, f_dh):
-    """rho(h) and d rho/dh for particle a at smoothing length h; d1[start[a] + k] = f'(r_ab / h).
+def _sums(a, h, r, m, start, count, nbr, kid, cnorm, f, d1, f_dh):
+    """rho(h) and d rho/dh for particle a at smoothing length h.
 
     The kernel values of the row first (a loop that vectorises: kernels.shape_slope_dh_row), then the
-    two sums in neighbour order. f, f_dh: scratch rows.
+    two sums in neighbour order. f, d1, f_dh: scratch rows.
     """
     row = start[a]
     n = count[a]
     inv_h = 1.0 / h
-    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, row, f_dh)
+    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, 0, f_dh)
     f0, _, f0_dh = shape_slope_dh(kid, 0.0, 2)
     w = m[a] * f0
     dw = m[a] * f0_dh
@@ -73,25 +73,25 @@ def _sums(a, h, r, m, start, count, nbr, kid, cnorm, d1, f, f_dh):
 
 
 @numba.njit(**DENSITY_JIT)
-def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status, d1):
+def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status):
     """Fill rho, omega and (if variable_h) h for the real particles, in place.
 
     h holds the initial guess on entry; hs is the search length of the neighbour list (h may not exceed
     it: status NEEDS_WIDER_SEARCH asks the caller to rebuild the list). status[a] = CONVERGED,
     NEEDS_WIDER_SEARCH or NOT_CONVERGED; returns the largest iteration count. start, count, nbr: the
-    neighbour rows (neighbours.NeighbourList). d1 (shaped like nbr):
-    the kernel slopes at the returned h (see the module docstring).
+    neighbour rows (neighbours.NeighbourList).
     """
     iterations = np.zeros(n_real, dtype=np.int64)
     longest = count.max() if n_real > 0 else 0
     for chunk in prange(SOLVE_CHUNKS):
         r = np.empty(longest)  # |x_a - x_b| of a row, reused by the chunk's particles
         w_row = np.empty(longest)  # its kernel values and h-derivatives
+        d1_row = np.empty(longest)
         dh_row = np.empty(longest)
         for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
             _distances(a, x, start, count, nbr, r)
             if not variable_h:
-                rho[a], _ = _sums(a, h[a], r, m, start, count, nbr, kid, cnorm, d1, w_row, dh_row)
+                rho[a], _ = _sums(a, h[a], r, m, start, count, nbr, kid, cnorm, w_row, d1_row, dh_row)
                 omega[a] = 1.0
                 status[a] = CONVERGED
                 continue
@@ -102,7 +102,7 @@ def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, to
             hi_tried = False
             status[a] = NOT_CONVERGED
             for it in range(MAX_ITERATIONS):
-                rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, d1, w_row, dh_row)
+                rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, w_row, d1_row, dh_row)
                 iterations[a] = it + 1
                 f = target / (ha * ha) - rh
                 if f > 0.0:

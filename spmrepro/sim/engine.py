@@ -118,7 +118,6 @@ class Engine:
         self._rates_args = arguments(RATES_ARGS, self.effects)
         self._acc = np.empty((0, self._loop.N_ACC))  # the half-pair accumulator, reused while N holds
         self._neighbours = None
-        self._d1 = None  # kernel slopes f'(r_ab/h_a) in neighbour-row layout, from the density solve
         self._old = None  # v, b, u, psi at the start of a step (the corrector's base), reused
         self._buffers = {}
         box.wrap(state.x)
@@ -137,12 +136,9 @@ class Engine:
             # the last list is handed over (no reference kept here), so a rebuild can free it before allocating
             nl = self._neighbours = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._hand_over())
             status = np.empty(s.n, dtype=np.int64)
-            if self._d1 is None or self._d1.shape != nl.nbr.shape:
-                self._d1 = None  # release the old slopes before allocating the new ones
-                self._d1 = np.empty(nl.nbr.shape)
             iterations = _density.solve_density(
                 s.n, x_ext, s.m[parent], s.h, hs, nl.start, nl.count, nl.nbr, self.physics.kernel.kid, self.cnorm,
-                ph.h_fact, ph.density_tolerance, ph.variable_h, s.rho, s.omega, status, self._d1)
+                ph.h_fact, ph.density_tolerance, ph.variable_h, s.rho, s.omega, status)
             if not (status == _density.NEEDS_WIDER_SEARCH).any():
                 break
             hs = np.maximum(hs, s.h * ph.search_skin)
@@ -166,7 +162,7 @@ class Engine:
         cs2 = ph.eos.sound_speed2(s.rho, P)
         arrays = dict(x_ext=x_ext, v=s.v, m=s.m, h=s.h, rho=s.rho, omega=s.omega, P=P, cs2=cs2, u=s.u, psi=s.psi,
                       cnorm=self.cnorm, parent=ghosts.parent, flip=ghosts.flip, n_real=n, count=nl.count,
-                      start=nl.start, nbr=nl.nbr, d1=self._d1, kid=ph.kernel.kid, xi=ph.xi, gamma=ph.eos.gamma,
+                      start=nl.start, nbr=nl.nbr, kid=ph.kernel.kid, xi=ph.xi, gamma=ph.eos.gamma,
                       alpha_v=ph.alpha[0], alpha_b=ph.alpha[1], alpha_u=ph.alpha[2])
         if fx.magnetic:
             arrays["B"] = s.B
@@ -187,7 +183,7 @@ class Engine:
         arrays["partner"] = np.concatenate([np.arange(n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
         if fx.second_order:
             grad = arrays["grad"] = self._buffer("grad", n_ext, N_GRAD)
-            self._loop.gradients(n, tab, nl.start, nl.count, nl.nbr, self._d1, grad)
+            self._loop.gradients(n, tab, nl.start, nl.count, nl.nbr, ph.kernel.kid, grad)
             reflect_gradients(n, ghosts.parent, ghosts.flip, grad)
         if self._acc.shape[0] != acc_rows(n):
             self._acc = np.empty((acc_rows(n), self._loop.N_ACC))

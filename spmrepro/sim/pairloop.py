@@ -36,6 +36,7 @@ import numba
 from .. import kernels, tabulated_exp
 from . import density, forces, riemann
 
+ROW_CHUNKS = 256  # blocks of consecutive particles sharing the gradients' scratch rows (static, any thread count)
 PAIR_BLOCKS = 2  # blocks of the half-pair scatter: up to 2 threads share the pair loop (memory: 1.5 N rows)
 
 
@@ -126,15 +127,14 @@ PACK_ARGS = (
 )
 RATES_ARGS = (
     ("n_real", "int64", "True"), ("tab", F2, "True"), ("grad", F2, "second_order"), ("partner", I1, "True"),
-    ("start", I1, "True"), ("count", I1, "True"), ("nbr", "int32[::1]", "True"), ("d1", F1, "True"),
-    ("kid", "int64", "True"),
+    ("start", I1, "True"), ("count", I1, "True"), ("nbr", "int32[::1]", "True"), ("kid", "int64", "True"),
     ("xi", "float64", "xi"), ("gamma", "float64", "riemann"), ("alpha_v", "float64", "artificial"),
     ("alpha_b", "float64", "artificial and magnetic"), ("alpha_u", "float64", "artificial and adiabatic"),
     ("acc", F2, "True"), ("dv", F2, "True"), ("db", F2, "magnetic"), ("du", F1, "adiabatic"),
     ("div_B", F1, "magnetic"), ("div_v", F1, "True"), ("vsig", F1, "True"),
 )
 GRADIENT_ARGS = (("n_real", "int64", "True"), ("tab", F2, "True"), ("start", I1, "True"), ("count", I1, "True"),
-                 ("nbr", "int32[::1]", "True"), ("d1", F1, "True"), ("grad", F2, "True"))
+                 ("nbr", "int32[::1]", "True"), ("kid", "int64", "True"), ("grad", F2, "True"))
 
 
 def arguments(table, effects: EffectSet) -> list[str]:
@@ -214,56 +214,67 @@ def gradients({gradient_args}):
     """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
 
     A gather over each particle's full neighbour row: the sum uses h_a only, so there is nothing to share
-    between a and b; it needs no per-thread buffers. d1: the kernel slopes f'(r_ab/h_a) of the density solve,
-    in the neighbour rows' layout (row a from start[a]).
+    between a and b. The row's distances first, then its kernel slopes f'(r_ab/h_a) in a loop that
+    vectorises (kernels.shape_slope_dh_row: an exp per neighbour for the Gaussians), then the sums;
+    ROW_CHUNKS fixed blocks of consecutive particles share one set of scratch rows.
     """
-    for a in prange(n_real):
-        row = start[a]
-        kfa = tab[a, KFAC]
-        xa = tab[a, X]
-        ya = tab[a, Y]
-        rhoa = tab[a, RHO]
-        pa = tab[a, PRESS]
-        vax = tab[a, VX]
-        vay = tab[a, VY]
-        g0 = 0.0
-        g1 = 0.0
-        g2 = 0.0
-        g3 = 0.0
-        g4 = 0.0
-        g5 = 0.0
-        g6 = 0.0
-        g7 = 0.0
-        for k in range(count[a]):
-            b = nbr[row + k]
-            dx = xa - tab[b, X]
-            dy = ya - tab[b, Y]
-            r = math.sqrt(dx * dx + dy * dy)
-            if r == 0.0:
-                continue
-            w = tab[b, VOL] * kfa * d1[row + k] / r
-            wx = w * dx
-            wy = w * dy
-            drho = tab[b, RHO] - rhoa
-            dp = tab[b, PRESS] - pa
-            dvx = tab[b, VX] - vax
-            dvy = tab[b, VY] - vay
-            g0 += drho * wx
-            g1 += drho * wy
-            g2 += dp * wx
-            g3 += dp * wy
-            g4 += dvx * wx
-            g5 += dvx * wy
-            g6 += dvy * wx
-            g7 += dvy * wy
-        grad[a, 0] = g0
-        grad[a, 1] = g1
-        grad[a, 2] = g2
-        grad[a, 3] = g3
-        grad[a, 4] = g4
-        grad[a, 5] = g5
-        grad[a, 6] = g6
-        grad[a, 7] = g7
+    longest = count.max() if n_real > 0 else 0
+    for chunk in prange(ROW_CHUNKS):
+        r = np.empty(longest)
+        f = np.empty(longest)
+        slope = np.empty(longest)
+        f_dh = np.empty(longest)
+        for a in range(chunk * n_real // ROW_CHUNKS, (chunk + 1) * n_real // ROW_CHUNKS):
+            row = start[a]
+            n = count[a]
+            kfa = tab[a, KFAC]
+            xa = tab[a, X]
+            ya = tab[a, Y]
+            rhoa = tab[a, RHO]
+            pa = tab[a, PRESS]
+            vax = tab[a, VX]
+            vay = tab[a, VY]
+            for k in range(n):
+                b = nbr[row + k]
+                dx = xa - tab[b, X]
+                dy = ya - tab[b, Y]
+                r[k] = math.sqrt(dx * dx + dy * dy)
+            shape_slope_dh_row(kid, r, tab[a, INV_H], n, 2, f, slope, 0, f_dh)
+            g0 = 0.0
+            g1 = 0.0
+            g2 = 0.0
+            g3 = 0.0
+            g4 = 0.0
+            g5 = 0.0
+            g6 = 0.0
+            g7 = 0.0
+            for k in range(n):
+                if r[k] == 0.0:
+                    continue
+                b = nbr[row + k]
+                w = tab[b, VOL] * kfa * slope[k] / r[k]
+                wx = w * (xa - tab[b, X])
+                wy = w * (ya - tab[b, Y])
+                drho = tab[b, RHO] - rhoa
+                dp = tab[b, PRESS] - pa
+                dvx = tab[b, VX] - vax
+                dvy = tab[b, VY] - vay
+                g0 += drho * wx
+                g1 += drho * wy
+                g2 += dp * wx
+                g3 += dp * wy
+                g4 += dvx * wx
+                g5 += dvx * wy
+                g6 += dvy * wx
+                g7 += dvy * wy
+            grad[a, 0] = g0
+            grad[a, 1] = g1
+            grad[a, 2] = g2
+            grad[a, 3] = g3
+            grad[a, 4] = g4
+            grad[a, 5] = g5
+            grad[a, 6] = g6
+            grad[a, 7] = g7
 @end
 
 
@@ -279,9 +290,17 @@ def rates({rates_args}):
     image, or -1 for a mirror ghost (the wall's reaction belongs to no particle: the pair is one-sided,
     and the mirror partner computes its own). A pair is taken from the side with the smaller real index;
     periodic images of a particle itself contribute exactly zero and are skipped.
-    d1[start[a] + k]: f'(r_ab/h_a) left by the density solve (only b's side is evaluated here).
     """
+    longest = count.max() if n_real > 0 else 0
     for c in prange(PAIR_BLOCKS):
+        taken = np.empty(longest, dtype=np.int64)  # the row's pairs this side takes, in row order
+        r_row = np.empty(longest)  # r_ab^2, then r_ab
+        inv_r = np.empty(longest)
+        s_b = np.empty(longest)  # 1 / h_b, then r_ab / h_b
+        fa_row = np.empty(longest)
+        fb_row = np.empty(longest)
+        f_row = np.empty(longest)
+        dh_row = np.empty(longest)
         first = c * n_real // PAIR_BLOCKS
         base = 0
         for c2 in range(c):
@@ -292,6 +311,7 @@ def rates({rates_args}):
         for a in range(first, (c + 1) * n_real // PAIR_BLOCKS):
             nrow = start[a]
             kfa = tab[a, KFAC]
+            inv_ha = tab[a, INV_H]
             rhoa = tab[a, RHO]
             ioma = tab[a, INV_OMEGA]
             afa = tab[a, A_FAC]
@@ -342,6 +362,7 @@ def rates({rates_args}):
             heat = 0.0
             @end
             vmax = cfa
+            n_taken = 0
             for k in range(count[a]):
                 b = nbr[nrow + k]
                 t = partner[b]
@@ -349,14 +370,30 @@ def rates({rates_args}):
                     continue
                 dx = xa - tab[b, X]
                 dy = ya - tab[b, Y]
-                r = math.sqrt(dx * dx + dy * dy)
-                fa = kfa * d1[nrow + k]  # f'(r/h_a) from the density solve
-                fb = tab[b, KFAC] * shape_d1(kid, r * tab[b, INV_H])
+                taken[n_taken] = b
+                r_row[n_taken] = dx * dx + dy * dy
+                s_b[n_taken] = tab[b, INV_H]
+                n_taken += 1
+            # the taken pairs' distances and both sides' kernel slopes f'(r/h_a), f'(r/h_b), in loops that vectorise
+            for j in range(n_taken):
+                r = math.sqrt(r_row[j])
+                r_row[j] = r
+                inv_r[j] = 1.0 / r
+                s_b[j] = r * s_b[j]
+            shape_slope_dh_row(kid, r_row, inv_ha, n_taken, 2, f_row, fa_row, 0, dh_row)
+            shape_slope_dh_row(kid, s_b, 1.0, n_taken, 2, f_row, fb_row, 0, dh_row)
+            for j in range(n_taken):
+                b = taken[j]
+                t = partner[b]
+                r = r_row[j]
+                fa = kfa * fa_row[j]
+                fb = tab[b, KFAC] * fb_row[j]
                 if (fa == 0.0 and fb == 0.0) or r == 0.0:
                     continue
-                inv_r = 1.0 / r
-                ex = dx * inv_r
-                ey = dy * inv_r
+                dx = xa - tab[b, X]
+                dy = ya - tab[b, Y]
+                ex = dx * inv_r[j]
+                ey = dy * inv_r[j]
                 rhob = tab[b, RHO]
                 pb = tab[b, PRESS]
                 mb = tab[b, MASS]
@@ -590,11 +627,12 @@ import numba
 import numpy as np
 from numba import prange
 
-from spmrepro.kernels import shape_d1
+from spmrepro.kernels import shape_slope_dh_row
 from spmrepro.sim.density import PAIR_JIT
 {imports}
 
 PAIR_BLOCKS = {blocks}
+ROW_CHUNKS = {row_chunks}
 XI_OWN_H = {xi_own_h}
 {columns}
 N_COL = {n_col}
@@ -644,7 +682,7 @@ def source(effects: EffectSet) -> str:
     header = HEADER.format(
         name=effects.name, effects="\n".join(f"{k}: {v}" for k, v in asdict(effects).items()),
         imports=f"from spmrepro.sim.forces import {', '.join(terms)}" if terms else "",
-        blocks=PAIR_BLOCKS, xi_own_h=effects.xi_own_h,
+        blocks=PAIR_BLOCKS, row_chunks=ROW_CHUNKS, xi_own_h=effects.xi_own_h,
         columns="(" + ", ".join(cols) + ",) = range(%d)" % len(cols), n_col=len(cols),
         accumulators="(" + ", ".join(accs) + ",) = range(%d)" % len(accs), n_acc=len(accs))
     return header + body
