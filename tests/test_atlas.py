@@ -1,5 +1,6 @@
 """The accuracy-cost atlas (issue 11): its measures on known inputs, and the quick pipeline end to end."""
 import csv
+import json
 import math
 import subprocess
 
@@ -95,6 +96,29 @@ def test_recommendation_is_the_cheapest_below_threshold_and_the_sentence_uses_th
     sentence = comparison_sentence(linear, 0.01, 0.5, ["cubic", 1.2], ["quintic", 1.2])
     assert "costs 2x the cubic's" in sentence and "cuts" in sentence and "10x" in sentence
     assert "unstable" in comparison_sentence(linear, 0.01, 0.5, ["cubic", 1.2], ["wendland-c2", 1.0])
+
+
+def test_a_run_a_guard_stops_is_an_unstable_row(tmp_path):
+    """A pulse run below xi_min clumps (the tensile instability) and the clumping guard stops it, exit 3.
+    In the atlas that is an outcome, not a failure: its summary.json says "stopped" and the table records
+    the run as unstable with no error number. (The rule once failed the whole rebuild instead: a
+    configuration on the edge, cubic h = dx at xi = 1/2, clumped or grew depending on round-off.)"""
+    from spmrepro.atlas.table import pulse_row
+
+    out = tmp_path / "run"
+    proc = subprocess.run([SPMREPRO, "simulate", "config/scenes/isolated-wave.yaml", "-o", str(out), "--no-progress",
+                           "--threads", "1", "--set", "physics.xi=0.3", "--set", "initial.pulse.amplitude=1e-4"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 3 and "tensile instability" in proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["end"] == "stopped" and summary["finished"] is False
+    assert summary["message"] in proc.stderr and not (out / "snapshot.npz").exists()
+    benchmark = tmp_path / "benchmark.tsv"
+    benchmark.write_text("s\th:m:s\tmax_rss\n12.5\t0:00:12\t150.0\n")
+    row = pulse_row(out, benchmark)
+    assert row["unstable"] is True and row["value"] is None
+    assert row["steps"] == summary["steps"] > 0 and row["xi"] == 0.3 and row["seconds_per_particle_step"] is None
+    assert row["wall_seconds"] == 12.5
 
 
 def test_splice_replaces_only_the_marked_section(tmp_path):

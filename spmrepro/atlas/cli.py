@@ -74,21 +74,15 @@ def probe_command(spec, stress, output):
 @click.option("--linear", "linear_file", required=True, type=click.Path(dir_okay=False, exists=True))
 @click.option("--probe", "probe_files", multiple=True, type=click.Path(dir_okay=False, exists=True))
 @click.option("--run", "runs", multiple=True, nargs=2, type=click.Path(exists=True),
-              help="A pulse run: its directory (snapshot.npz, summary.json) and its benchmark file.")
+              help="A pulse run: its directory (summary.json, and snapshot.npz if it finished) and its benchmark file.")
 @_output_option
 def table_command(linear_file, probe_files, runs, output):
     """Join the linear errors, the probes and the pulse runs into accuracy_cost.csv."""
-    from ..experiments.snapshot import load_snapshot
     from .table import linear_table, order_rows, pulse_row, write_table
 
     probes = [p for f in probe_files for p in json.loads(Path(f).read_text())]
     rows = linear_table(json.loads(Path(linear_file).read_text()), probes)
-    pulses = []
-    for run_dir, benchmark in runs:
-        snap = load_snapshot(Path(run_dir) / "snapshot.npz")
-        run = {"kernel": snap.kernel, "h_over_dx": float(snap.setting("h_fact")), "xi": snap.xi,
-               "stress": snap.setting("physics.stress"), "columns": int(snap.setting("particles.lattice")[0])}
-        pulses.append(pulse_row(run, snap.beta, run_dir, benchmark))
+    pulses = [pulse_row(run_dir, benchmark) for run_dir, benchmark in runs]
     write_table(output, rows + pulses + order_rows(pulses))
     click.echo(f"wrote {output}", err=True)
 

@@ -135,8 +135,8 @@ def pulse_lines(rows, threshold) -> list[str]:
             lines += ["", f"At beta = {beta:g} no pulse run reaches E < {100 * threshold:g} %."]
     blown = [r for r in pulses if r["unstable"]]
     if blown:
-        lines += ["", "Runs that blew up (stopped at their step cap, max|v| above twice the initial amplitude, or their "
-                  "lattice columns broke up; unstable, no error number): "
+        lines += ["", "Runs that blew up (stopped at their step cap or by a guard, max|v| above twice the initial "
+                  "amplitude, or their lattice columns broke up; unstable, no error number): "
                   + "; ".join(f"{_config_name(*(r[k] for k in CONFIG_KEYS))} at {r['columns']} columns" for r in blown) + "."]
     total = sum(r["wall_seconds"] for r in pulses)
     peak = max(r["max_rss_mb"] or 0.0 for r in pulses)

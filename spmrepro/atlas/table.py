@@ -7,8 +7,8 @@ Columns (empty where a column does not apply to the row's part):
   measure, value     phase_error (worst |c_num/c_exact - 1|), l1_relative (the pulse's E,
                      spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions)
   unstable           linear rows: omega^2 < 0 somewhere in the region; pulse rows: the run blew up (stopped at
-                     its step cap, max|v| above twice the initial amplitude at the end, or its lattice columns
-                     broke up); the value is then empty
+                     its step cap or by a guard, e.g. the tensile-instability clumping check, max|v| above twice
+                     the initial amplitude at the end, or its lattice columns broke up); the value is then empty
   lattice_neighbours neighbours per particle on the square lattice (kernel support x h/dx)
   neighbours         the engine's mean neighbour count (probe for linear rows, the run's last step for pulses)
   seconds_per_particle_step   linear rows: the probe's median (spmrepro/atlas/probe.py, stress central);
@@ -29,7 +29,7 @@ import numpy as np
 
 from ..config import atomic_path
 from ..errors import InputError
-from ..experiments.snapshot import load_snapshot
+from ..experiments.snapshot import Snapshot, load_snapshot
 from .linear import lattice_neighbours
 from .pulse import convergence_order, relative_l1
 
@@ -62,28 +62,38 @@ def linear_table(linear_rows, probes) -> list[dict]:
     return rows
 
 
-def pulse_row(run: dict, beta: float, run_dir, benchmark) -> dict:
-    """One pulse run: its relative L1 error and its measured costs."""
+def pulse_run(summary: dict) -> tuple[dict, float | None]:
+    """The run's choices (kernel, h_over_dx, xi, stress, columns) and beta, from its summary's scene config."""
+    scene = Snapshot()
+    scene.scene = summary["scene"]
+    run = {"kernel": scene.kernel, "h_over_dx": float(scene.setting("h_fact")), "xi": scene.xi,
+           "stress": scene.setting("physics.stress"), "columns": int(scene.setting("particles.lattice")[0])}
+    return run, scene.beta
+
+
+def pulse_row(run_dir, benchmark) -> dict:
+    """One pulse run: its relative L1 error and its measured costs (none but the steps for a stopped run)."""
     run_dir = Path(run_dir)
-    snap = load_snapshot(run_dir / "snapshot.npz")
     summary = json.loads((run_dir / "summary.json").read_text())
+    run, beta = pulse_run(summary)
+    config = summary["scene"]
     particles, steps = summary["particles"], summary["steps"]
-    loop = summary["step_seconds_this_session"]
-    lo, hi = snap.setting("box.lo"), snap.setting("box.hi")
-    dx = (hi[0] - lo[0]) / run["columns"]
+    loop = summary.get("step_seconds_this_session")
+    dx = (config["box"]["hi"][0] - config["box"]["lo"][0]) / run["columns"]
     value = None
-    grown = summary["last"]["v_max"] > GROWTH_LIMIT * float(snap.setting("initial.pulse.amplitude"))
-    if summary["finished"] and not grown:   # else capped at run.max_steps, or grown: it blew up
+    last = summary["last"]
+    grown = last["v_max"] > GROWTH_LIMIT * float(config["initial"]["pulse"]["amplitude"])
+    if summary["finished"] and not grown:   # else capped at run.max_steps, stopped by a guard, or grown: it blew up
         try:
-            value = relative_l1(snap)
+            value = relative_l1(load_snapshot(run_dir / "snapshot.npz"))
         except InputError:                  # the lattice columns broke up: unstable too
             value = None
     return {"part": "pulse", **run, "beta": beta, "dx": dx, "measure": "l1_relative",
             "value": value, "unstable": value is None,
             "lattice_neighbours": lattice_neighbours(run["kernel"], run["h_over_dx"]),
-            "neighbours": summary["last"]["neighbours"],
-            "seconds_per_particle_step": loop / (particles * steps) if steps else None,
-            "dt_over_dx": summary["last"]["dt"] / dx, "particles": particles, "steps": steps, "step_seconds": loop,
+            "neighbours": last["neighbours"],
+            "seconds_per_particle_step": loop / (particles * steps) if loop is not None and steps else None,
+            "dt_over_dx": last["dt"] / dx, "particles": particles, "steps": steps, "step_seconds": loop,
             **read_benchmark(benchmark)}
 
 

@@ -15,7 +15,7 @@ pair sum is symmetric. The rows lie end to end in one flat array, each with room
 the last build plus a few slots (start[a + 1] - start[a]), not padded to the longest row: in the
 512^2 blast wave the longest row grows to ~2.5x the mean (the particles beside the shock, where h
 jumps and the gather-and-scatter criterion takes the larger h), and padded rows, with the kernel slopes
-the density solve keeps in the same layout (12 bytes per slot), held ~1.4 kB per particle of which
+the density solve then kept in the same layout (12 bytes per slot), held ~1.4 kB per particle of which
 ~0.8 kB were padding.
 """
 from __future__ import annotations

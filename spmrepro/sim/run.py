@@ -5,7 +5,9 @@ Output directory layout:
                   h|div B|/|B|), per-step diagnostics as history_<name> arrays, and the scene YAML
   summary.json    scene name, parameters, steps, wall and CPU time (and the wall time of the step loop alone,
                   without engine set-up and numba compilation), first and last diagnostics, and why the run
-                  ended ("end": t_end | v_max_below | max_steps; "finished" unless max_steps)
+                  ended ("end": t_end | v_max_below | max_steps; "finished" unless max_steps); a guard stop
+                  writes it too, with "end": "stopped", its "message" and the last diagnostics recorded (and no
+                  snapshot), so a sweep can record the run as blown up (the accuracy-cost atlas does)
   checkpoint.npz  engine state every run.checkpoint_every steps (written atomically: a crash or a
                   guard stop leaves the last good one); `resume=True` continues from it. A run that ends at
                   run.t_end with a last step shortened to land on t_end keeps the checkpoint from before that
@@ -193,6 +195,7 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
     try:
         summary = _run(scene, output, digest, history, rates, progress)
     except GuardError as err:
+        _write_summary(output, _summary(scene, digest, history, "stopped", message=str(err)))
         _write_status(output, "stopped", str(err), scene.state.step, scene.state.t, digest)
         raise
     except BaseException as err:
@@ -201,6 +204,21 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
         raise
     _write_status(output, "finished", summary["end"], summary["steps"], summary["t"], digest)
     return summary
+
+
+def _summary(scene: Scene, digest: str, history: list[dict], end: str, **extra) -> dict:
+    """summary.json's content; "finished" unless the run hit run.max_steps or a guard stopped it."""
+    s = scene.state
+    return {"name": scene.name, "config_digest": digest, "particles": int(s.n),
+            "effects": scene.physics.effects.describe(), "steps": int(s.step), "t": float(s.t), "end": end,
+            "finished": end not in ("max_steps", "stopped"), **extra,
+            "first": _json_safe(history[0]) if history else None, "last": _json_safe(history[-1]) if history else None,
+            "scene": scene.config}
+
+
+def _write_summary(output: Path, summary: dict) -> None:
+    with atomic_path(output / SUMMARY) as tmp:
+        tmp.write_text(json.dumps(summary, indent=2) + "\n")
 
 
 def _run(scene: Scene, output: Path, digest: str, history: list[dict], rates, progress) -> dict:
@@ -247,22 +265,7 @@ def _run(scene: Scene, output: Path, digest: str, history: list[dict], rates, pr
     _atomic_savez(output / SNAPSHOT, x=s.x, v=s.v, B=hl_to_gauss(B), rho=s.rho, P=r.P, u=s.u, psi=s.psi, h=s.h,
                   omega=s.omega, m=s.m, div_B_error=engine.div_B_error(), t=s.t, step=s.step,
                   scene=yaml.safe_dump(scene.config, sort_keys=False), **_history_arrays(history))
-    summary = {
-        "name": scene.name,
-        "config_digest": digest,
-        "particles": int(s.n),
-        "effects": engine.effects.describe(),
-        "steps": int(s.step),
-        "t": float(s.t),
-        "end": end,
-        "finished": end != "max_steps",
-        "wall_seconds_this_session": wall,
-        "cpu_seconds_this_session": cpu,
-        "step_seconds_this_session": loop,
-        "first": _json_safe(history[0]),
-        "last": _json_safe(history[-1]),
-        "scene": scene.config,
-    }
-    with atomic_path(output / SUMMARY) as tmp:
-        tmp.write_text(json.dumps(summary, indent=2) + "\n")
+    summary = _summary(scene, digest, history, end, wall_seconds_this_session=wall, cpu_seconds_this_session=cpu,
+                       step_seconds_this_session=loop)
+    _write_summary(output, summary)
     return summary

@@ -43,7 +43,9 @@ def test_guard_stop_over_a_finished_run(tmp_path, record):
     record(7, outcome, "guard stop into the directory of a finished run",
            f"exit {outcome.exit_code}; left {sorted(p.name for p in out.iterdir())}; status {status['state']}")
     assert outcome.exit_code == 3 and status["state"] == "stopped"
-    assert not (out / "snapshot.npz").exists() and not (out / "summary.json").exists()
+    summary = json.loads((out / "summary.json").read_text())   # this run's: it says it stopped, and why
+    assert summary["end"] == "stopped" and summary["message"] == status["message"]
+    assert not (out / "snapshot.npz").exists()
     assert not (out / "checkpoint.npz").exists()   # the old run's: this one stopped before its first
 
 

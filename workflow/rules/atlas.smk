@@ -61,13 +61,12 @@ rule atlas_pulse:
         scene=ATLAS["pulse"]["scene"] if ATLAS else [],
         code=ENGINE_CODE,
     output:
-        snapshot=results_path("atlas/pulse/{run}/snapshot.npz"),
         summary=results_path("atlas/pulse/{run}/summary.json"),
     message:
         "atlas: fixed-width pulse {wildcards.run}"
     params:
         options=atlas_run_options,
-        outdir=lambda wildcards, output: str(Path(output.snapshot).parent),
+        outdir=lambda wildcards, output: str(Path(output.summary).parent),
     wildcard_constraints:
         run="|".join(ATLAS_RUNS) or "none",
     log:
@@ -75,7 +74,10 @@ rule atlas_pulse:
     benchmark:
         results_path("benchmarks/atlas_pulse/{run}.tsv")
     shell:
+        # exit 3: a guard stopped the run (it blew up: NaN, clumping, a collapsed step); its summary.json says
+        # so and the table records the run as unstable. A snapshot.npz is written only by a finished run.
         "spmrepro simulate {input.scene} --output {params.outdir} {params.options} --threads 1 --no-progress 2> {log}"
+        " || test $? -eq 3"
 
 
 rule atlas_table:
