@@ -165,41 +165,64 @@ def shape_dh(kid, s, dim):
 
 
 @numba.njit(cache=True, inline="always")
-def shape_slope_dh(kid, s, dim):
-    """(f(s), f'(s), shape_dh(s)) together, the Gaussians' exp(-s^2) taken once (the density solve's sums).
+def _gaussian_slope(s, cut):
+    """(f(s), f'(s)) of the Gaussian cut at s = cut, written as selects (exp taken whatever s is), so
+    that a loop over it vectorises."""
+    e = exp(-s * s)
+    outside = s >= cut
+    return (0.0 if outside else e), (0.0 if outside else -2.0 * s * e)
 
-    The Gaussians' branch is written as selects (exp taken whatever s is), so a loop over it vectorises.
-    """
+
+@numba.njit(cache=True, inline="always")
+def shape_slope_dh(kid, s, dim):
+    """(f(s), f'(s), shape_dh(s)) together, the Gaussians' exp(-s^2) taken once (the density solve's sums)."""
     if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
-        e = exp(-s * s)
-        outside = s >= support_radius(kid)
-        f = 0.0 if outside else e
-        d1 = 0.0 if outside else -2.0 * s * e
+        f, d1 = _gaussian_slope(s, support_radius(kid))
     else:
         f = shape(kid, s)
         d1 = shape_d1(kid, s)
     return f, d1, -(dim * f + s * d1)
 
 
-@numba.njit(inline="always")
-def _slope_row(kid, r, inv_h, n, dim, f, d1, d1_at, dh):
-    for k in range(n):
-        f[k], d1[d1_at + k], dh[k] = shape_slope_dh(kid, r[k] * inv_h, dim)
+# The row functions below are inlined (numba IR) into the density solve and into every generated pair
+# loop, and numba runs its untyped pipeline on an inline="always" callee again at every call site and
+# for every callee that one inlines in turn. So they are written flat: one loop per kernel family, the
+# Gaussians' (cut a loop-invariant select) vectorised, the compact kernels' through shape and shape_d1.
+# Nesting shape_slope_dh in a kernel-id-specialised loop per Gaussian cost ~10 s of compile per call site.
 
 
 @numba.njit(cache=True, inline="always")
-def shape_slope_dh_row(kid, r, inv_h, n, dim, f, d1, d1_at, dh):
-    """shape_slope_dh(kid, r[k] inv_h, dim) for k < n into f[k], d1[d1_at + k], dh[k].
-
-    One loop per Gaussian kernel with the id a constant, so that LLVM drops the other kernels' branches
-    and vectorises the loop (the density solve's rows: most of its time is this exp).
-    """
-    if kid == TRUNCATED_GAUSSIAN:
-        _slope_row(TRUNCATED_GAUSSIAN, r, inv_h, n, dim, f, d1, d1_at, dh)
-    elif kid == GAUSSIAN:
-        _slope_row(GAUSSIAN, r, inv_h, n, dim, f, d1, d1_at, dh)
+def shape_slope_dh_row(kid, r, inv_h, n, dim, f, d1, dh):
+    """shape_slope_dh(kid, r[k] inv_h, dim) for k < n into f[k], d1[k], dh[k] (the density solve's rows:
+    most of its time is the exp)."""
+    if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
+        cut = support_radius(kid)
+        for k in range(n):
+            s = r[k] * inv_h
+            fk, d1k = _gaussian_slope(s, cut)
+            f[k] = fk
+            d1[k] = d1k
+            dh[k] = -(dim * fk + s * d1k)
     else:
-        _slope_row(kid, r, inv_h, n, dim, f, d1, d1_at, dh)
+        for k in range(n):
+            s = r[k] * inv_h
+            fk = shape(kid, s)
+            d1k = shape_d1(kid, s)
+            f[k] = fk
+            d1[k] = d1k
+            dh[k] = -(dim * fk + s * d1k)
+
+
+@numba.njit(cache=True, inline="always")
+def shape_d1_row(kid, r, inv_h, n, d1):
+    """d1[k] = f'(r[k] inv_h) for k < n: the slopes of the gradient and pair loops (which need f' only)."""
+    if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
+        cut = support_radius(kid)
+        for k in range(n):
+            d1[k] = _gaussian_slope(r[k] * inv_h, cut)[1]
+    else:
+        for k in range(n):
+            d1[k] = shape_d1(kid, r[k] * inv_h)
 
 
 @numba.njit(cache=True)

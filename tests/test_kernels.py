@@ -8,7 +8,7 @@ from scipy.integrate import quad
 
 from spmrepro.errors import InputError
 from spmrepro.tabulated_exp import exp
-from spmrepro.kernels import KERNELS, get_kernel, shape_slope_dh, shape_slope_dh_row
+from spmrepro.kernels import KERNELS, get_kernel, shape_d1, shape_d1_row, shape_slope_dh, shape_slope_dh_row
 
 BREAKS = {"cubic": (1.0, 2.0), "quintic": (1.0, 2.0, 3.0), "wendland-c2": (2.0,), "wendland-c4": (2.0,)}
 # Truncated Gaussian loses the weight beyond s = 3.1 and is not renormalised: 1 - integral = tail.
@@ -148,17 +148,22 @@ def test_tabulated_exp_error_is_within_its_bound():
 @numba.njit
 def _row_and_scalar(kid, r, inv_h):
     n = r.size
-    f, d1, dh = np.empty(n), np.zeros(n + 3), np.empty(n)
-    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, 3, dh)
-    g = np.empty((n, 3))
+    f, d1, dh, slope = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, dh)
+    shape_d1_row(kid, r, inv_h, n, slope)
+    g = np.empty((n, 4))
     for k in range(n):
         g[k, 0], g[k, 1], g[k, 2] = shape_slope_dh(kid, r[k] * inv_h, 2)
-    return f, d1[3:], dh, g
+        g[k, 3] = shape_d1(kid, r[k] * inv_h)
+    return f, d1, dh, slope, g
 
 
 @pytest.mark.parametrize("name", sorted(KERNELS))
-def test_slope_row_is_the_scalar_function(name):
+def test_slope_rows_are_the_scalar_functions(name):
+    """The row functions the density solve (shape_slope_dh_row) and the pair loops (shape_d1_row) run
+    give the scalar functions' bits, inside the support, at its edge and beyond it."""
     k = get_kernel(name)
     r = np.linspace(0.0, 1.3 * k.support, 997)
-    f, d1, dh, g = _row_and_scalar(k.kid, r, 1.0 / 1.1)
+    f, d1, dh, slope, g = _row_and_scalar(k.kid, r, 1.0 / 1.1)
+    assert np.array_equal(slope, g[:, 3]) and np.array_equal(slope, g[:, 1])
     assert np.array_equal(f, g[:, 0]) and np.array_equal(d1, g[:, 1]) and np.array_equal(dh, g[:, 2])

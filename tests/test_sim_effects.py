@@ -170,4 +170,4 @@ def test_the_fastmath_loops_call_only_inlined_functions(effects):
         seen.add(name)
         assert func.targetoptions.get("inline") == "always", f"{name} is called from a fastmath loop but not inlined"
         todo += list(_numba_callees(func))
-    assert "exp" in seen  # reached only through shape_slope_dh_row: the walk follows callees, not just the imports
+    assert "exp" in seen  # reached only through shape_d1_row: the walk follows callees, not just the imports

@@ -41,8 +41,9 @@ CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
 
 
 @numba.njit(inline="always")
-def _distances(a, x, start, count, nbr, r):
-    """r[k] = |x_a - x_b| for the neighbours b = nbr[start[a] + k] (fixed while h_a is iterated)."""
+def row_distances(a, x, start, count, nbr, r):
+    """r[k] = |x_a - x_b| for the neighbours b = nbr[start[a] + k] (fixed while h_a is iterated); x: any
+    (N, >= 2) array with the positions in columns 0 and 1 (the pair-loop table too)."""
     row = start[a]
     for k in range(count[a]):
         b = nbr[row + k]
@@ -61,7 +62,7 @@ def _sums(a, h, r, m, start, count, nbr, kid, cnorm, f, d1, f_dh):
     row = start[a]
     n = count[a]
     inv_h = 1.0 / h
-    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, 0, f_dh)
+    shape_slope_dh_row(kid, r, inv_h, n, 2, f, d1, f_dh)
     f0, _, f0_dh = shape_slope_dh(kid, 0.0, 2)
     w = m[a] * f0
     dw = m[a] * f0_dh
@@ -89,12 +90,7 @@ def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, to
         d1_row = np.empty(longest)
         dh_row = np.empty(longest)
         for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
-            _distances(a, x, start, count, nbr, r)
-            if not variable_h:
-                rho[a], _ = _sums(a, h[a], r, m, start, count, nbr, kid, cnorm, w_row, d1_row, dh_row)
-                omega[a] = 1.0
-                status[a] = CONVERGED
-                continue
+            row_distances(a, x, start, count, nbr, r)
             target = m[a] * h_fact * h_fact
             ha = min(h[a], hs[a])
             lo = 0.0
@@ -103,6 +99,11 @@ def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, to
             status[a] = NOT_CONVERGED
             for it in range(MAX_ITERATIONS):
                 rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, w_row, d1_row, dh_row)
+                if not variable_h:  # (one call site of _sums: each inlined copy costs compile time)
+                    rho[a] = rh
+                    omega[a] = 1.0
+                    status[a] = CONVERGED
+                    break
                 iterations[a] = it + 1
                 f = target / (ha * ha) - rh
                 if f > 0.0:

@@ -86,8 +86,9 @@ class EffectSet:
 
 
 # Columns of the per-particle table (one row per real or ghost particle, so a neighbour costs a few
-# cache lines), each with the condition under which a set needs it. Inverses are precomputed so the pair
-# loop multiplies instead of dividing. KFAC = C_2 / h^3 (so F = KFAC f'(r/h)), A_FAC = 1/(Omega rho^2).
+# cache lines), each with the condition under which a set needs it; X and Y first, since
+# density.row_distances reads positions from columns 0 and 1. Inverses are precomputed so the pair loop
+# multiplies instead of dividing. KFAC = C_2 / h^3 (so F = KFAC f'(r/h)), A_FAC = 1/(Omega rho^2).
 COLUMNS = (
     ("X", "True"), ("Y", "True"), ("VX", "True"), ("VY", "True"), ("MASS", "True"), ("INV_H", "True"),
     ("KFAC", "True"), ("RHO", "True"), ("INV_OMEGA", "True"), ("A_FAC", "True"), ("PRESS", "True"),
@@ -215,15 +216,13 @@ def gradients({gradient_args}):
 
     A gather over each particle's full neighbour row: the sum uses h_a only, so there is nothing to share
     between a and b. The row's distances first, then its kernel slopes f'(r_ab/h_a) in a loop that
-    vectorises (kernels.shape_slope_dh_row: an exp per neighbour for the Gaussians), then the sums;
+    vectorises (kernels.shape_d1_row: an exp per neighbour for the Gaussians), then the sums;
     ROW_CHUNKS fixed blocks of consecutive particles share one set of scratch rows.
     """
     longest = count.max() if n_real > 0 else 0
     for chunk in prange(ROW_CHUNKS):
         r = np.empty(longest)
-        f = np.empty(longest)
         slope = np.empty(longest)
-        f_dh = np.empty(longest)
         for a in range(chunk * n_real // ROW_CHUNKS, (chunk + 1) * n_real // ROW_CHUNKS):
             row = start[a]
             n = count[a]
@@ -234,12 +233,8 @@ def gradients({gradient_args}):
             pa = tab[a, PRESS]
             vax = tab[a, VX]
             vay = tab[a, VY]
-            for k in range(n):
-                b = nbr[row + k]
-                dx = xa - tab[b, X]
-                dy = ya - tab[b, Y]
-                r[k] = math.sqrt(dx * dx + dy * dy)
-            shape_slope_dh_row(kid, r, tab[a, INV_H], n, 2, f, slope, 0, f_dh)
+            row_distances(a, tab, start, count, nbr, r)
+            shape_d1_row(kid, r, tab[a, INV_H], n, slope)
             g0 = 0.0
             g1 = 0.0
             g2 = 0.0
@@ -299,8 +294,6 @@ def rates({rates_args}):
         s_b = np.empty(longest)  # 1 / h_b, then r_ab / h_b
         fa_row = np.empty(longest)
         fb_row = np.empty(longest)
-        f_row = np.empty(longest)
-        dh_row = np.empty(longest)
         first = c * n_real // PAIR_BLOCKS
         base = 0
         for c2 in range(c):
@@ -380,8 +373,8 @@ def rates({rates_args}):
                 r_row[j] = r
                 inv_r[j] = 1.0 / r
                 s_b[j] = r * s_b[j]
-            shape_slope_dh_row(kid, r_row, inv_ha, n_taken, 2, f_row, fa_row, 0, dh_row)
-            shape_slope_dh_row(kid, s_b, 1.0, n_taken, 2, f_row, fb_row, 0, dh_row)
+            shape_d1_row(kid, r_row, inv_ha, n_taken, fa_row)
+            shape_d1_row(kid, s_b, 1.0, n_taken, fb_row)
             for j in range(n_taken):
                 b = taken[j]
                 t = partner[b]
@@ -627,8 +620,8 @@ import numba
 import numpy as np
 from numba import prange
 
-from spmrepro.kernels import shape_slope_dh_row
-from spmrepro.sim.density import PAIR_JIT
+from spmrepro.kernels import shape_d1_row
+from spmrepro.sim.density import PAIR_JIT, row_distances
 {imports}
 
 PAIR_BLOCKS = {blocks}
