@@ -70,6 +70,24 @@ def test_fig06_zooms_on_each_exchange(data):
         assert lo < scan["exchange_k"][i, 1] < hi and hi - lo < 0.2
 
 
+def test_fig06_zoom_windows_do_not_move_with_round_off(data):
+    """The zooms' limits (and so every tick position the PDF writes) are the same when the solver's values
+    move at round-off, as they do between machines: fig06.pdf's zoom ticks moved at 1e-12 between two
+    machines with the same packages (BLAS kernels). A relative change of 1e-11, 10x that, must not show."""
+    from spmrepro.linear.scans import load_scan
+
+    scan = load_scan(data["line"])
+    moved = type(scan)({k: v * (1 + 1e-11) if k.endswith(("phase_velocity", "exchange_k", "exchange_gap")) else v
+                        for k, v in scan.items()})
+    moved.name, moved.spec = scan.name, scan.spec
+
+    def windows(s):
+        fig = figure_module(6).plot([s])
+        return [(ax.get_xlim(), ax.get_ylim(), list(ax.get_xticks()), list(ax.get_yticks())) for ax in fig.axes]
+
+    assert windows(moved) == windows(scan)
+
+
 def test_fig12_says_it_is_fig5a(tmp_path):
     from spmrepro.linear.scans import load_scan
 

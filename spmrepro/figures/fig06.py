@@ -43,6 +43,10 @@ def _zoom(ax, scan, i):
     if not np.isfinite(k_ex):  # the closest approach is at an end of the sampled |k| range
         k_ex, gap = k[int(np.nanargmin(scan["fast_phase_velocity"][i, jt] - scan["slow_phase_velocity"][i, jt]))], 0.1
     v_mid = 0.5 * (np.interp(k_ex, k, scan["fast_phase_velocity"][i, jt]) + np.interp(k_ex, k, scan["slow_phase_velocity"][i, jt]))
+    half = ZOOM_GAPS * max(gap, 1e-3 * v_mid)
+    # The window, rounded to what the eye can tell: the solver's values differ at ~1e-12 between machines
+    # (BLAS kernels), and an unrounded window passes that into every tick position of the PDF.
+    k_ex, v_mid, half = round(float(k_ex), 4), float(f"{v_mid:.4g}"), float(f"{half:.3g}")
     _curves(ax, scan, i, marks_unstable=False)
     lines = []
     for j, theta in enumerate(scan["theta"]):
@@ -50,7 +54,6 @@ def _zoom(ax, scan, i):
             ax.axvline(scan["exchange_k"][i, j], color="k", ls=":", lw=0.8)
         lines.append(rf"$\theta = {theta:g}$: {scan['exchange_k'][i, j]:.4f}")
     ax.set_xlim(k_ex - ZOOM_HALF_WIDTH, k_ex + ZOOM_HALF_WIDTH)
-    half = ZOOM_GAPS * max(gap, 1e-3 * v_mid)
     ax.set_ylim(v_mid - half, v_mid + half)
     ax.text(0.03, 0.04, "exchange (closest approach)\n" + "\n".join(lines), transform=ax.transAxes, fontsize=7,
             va="bottom", bbox={"facecolor": "w", "edgecolor": "none", "alpha": 0.8})
@@ -69,7 +72,8 @@ def plot(scans):
         for exact in (scan["fast_exact_phase_velocity"][i, 0, 0], scan["slow_exact_phase_velocity"][i, 0, 0]):
             ax.axhline(exact, color=style.EXACT_COLOUR, ls=":", lw=1)
         ax.set_xlim(0, 1)
-        ax.set_ylim(bottom=0)
+        top = max(np.nanmax(scan["fast_phase_velocity"][i]), np.nanmax(scan["slow_phase_velocity"][i]))
+        ax.set_ylim(0, float(f"{1.05 * top:.3g}"))  # matplotlib's 5 % margin, rounded (see _zoom)
         k_ex, v_mid, half = _zoom(zoom, scan, i)
         ax.add_patch(style.plt.Rectangle((k_ex - ZOOM_HALF_WIDTH, v_mid - half), 2 * ZOOM_HALF_WIDTH, 2 * half,
                                          fill=False, edgecolor="k", lw=0.8))
