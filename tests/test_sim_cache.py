@@ -6,7 +6,10 @@ arrays must agree bit for bit. Until the fix in docs/as-built.md ("Compiled or c
 numba compiles a prange body twice, alone and again inside its caller; the compiling process runs the
 first, the cache keeps the second, and with fastmath LLVM fused different multiply-adds in the two
 (the density solve differed at 1e-16 after one call; this test failed on ['x', 'v', 'h', 'rho', 'omega',
-'rate_dv', 'rate_div_v', 'rate_vsig', 't']).
+'rate_dv', 'rate_div_v', 'rate_vsig', 't']). The pair loops keep fastmath; since session 9 a set missing
+from the cache is compiled in a child process and every process loads it (sim/pairloop.py), which the
+test checks too: a template change that made the two copies round differently (a select for a branch
+in the reconstruction did) cannot split the processes any more.
 
 The scene has the cheapest effect set (central stress, hydrodynamics, isothermal: little to compile) with
 variable h, colliding streams and particles displaced off the lattice, so distances are generic (the GSPM
@@ -42,7 +45,9 @@ engine = Engine(s, scene.box, scene.physics)
 for _ in range({STEPS}):
     engine.step()
 rates = {{"rate_" + k: getattr(engine.rates, k) for k in ("dv", "div_v", "vsig")}}
-np.savez(sys.argv[1], **s.arrays(), **rates, t=s.t)
+functions = [getattr(engine._loop, name) for name in engine._loop.SIGNATURES]
+loaded = all(sum(f.stats.cache_hits.values()) == 1 and not f.stats.cache_misses for f in functions)
+np.savez(sys.argv[1], **s.arrays(), **rates, t=s.t, pair_loop_loaded_from_cache=loaded)
 """
 
 
@@ -62,6 +67,8 @@ def step(tmp_path, name):
 def test_compiling_and_cache_loading_processes_give_identical_arrays(tmp_path):
     compiled = step(tmp_path, "compiled")
     assert any((tmp_path / "numba-cache").rglob("*.nbc")), "the first process left no numba cache to load"
+    # the pair loop was compiled in a child process: the first process too runs the cache's copy
+    assert compiled["pair_loop_loaded_from_cache"], "the compiling process runs a pair loop it compiled itself"
     loaded = step(tmp_path, "loaded")
     assert compiled.keys() == loaded.keys()
     different = [k for k in compiled if compiled[k].tobytes() != loaded[k].tobytes()]

@@ -116,19 +116,21 @@ def test_engine_reports_its_effect_set_in_summary(tmp_path):
 
 
 def test_parallel_jobs_compile_an_effect_set_once(tmp_path):
-    """Two processes ask for the same new set at once: one compiles (cache miss), the other loads."""
+    """Two processes ask for the same new set at once: one has it compiled (in a child process), the other
+    waits and loads; both then run the cache's copy (a hit, no miss)."""
     code = textwrap.dedent("""
         from spmrepro.sim.pairloop import EffectSet, pair_loop
         loop = pair_loop(EffectSet(stress="central", second_order=False, magnetic=False, xi=False,
                                    adiabatic=False))
-        print(sum(loop.rates.stats.cache_misses.values()), sum(loop.rates.stats.cache_hits.values()))
+        print(int(loop.compiled_in_child), sum(loop.rates.stats.cache_misses.values()),
+              sum(loop.rates.stats.cache_hits.values()))
     """)
     env = dict(os.environ, SPMREPRO_PAIRLOOP_DIR=str(tmp_path), NUMBA_CACHE_DIR=str(tmp_path / "numba"))
     jobs = [subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
             for _ in range(2)]
     counts = [tuple(map(int, job.communicate()[0].split())) for job in jobs]
     assert all(job.returncode == 0 for job in jobs)
-    assert sorted(counts) == [(0, 1), (1, 0)], counts
+    assert sorted(counts) == [(0, 0, 1), (1, 0, 1)], counts
     assert len(list(tmp_path.glob("pairloop_*.py"))) == 1
 
 

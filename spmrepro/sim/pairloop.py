@@ -9,9 +9,9 @@ in its table and not in its accumulator. The terms themselves are the functions 
 
 The module goes to PAIRLOOP_DIR (env SPMREPRO_PAIRLOOP_DIR; default `_pairloops/` next to this file,
 or ~/.cache/spmrepro/pairloops if that is not writable), named by the set and a digest of the template
-and of the term modules' source, so a changed term never meets a stale cache. Its functions carry
-explicit signatures and cache=True: numba compiles them when the module is imported and keeps the
-machine code next to it. Writing and importing happen under an exclusive file lock per set, so pipeline
+and of the term modules' source, so a changed term never meets a stale cache. Its functions are compiled
+for one signature each (SIGNATURES, at the module's end) with cache=True, in a child process when the
+set is new; every process then loads the machine code from numba's cache (pair_loop says why). Writing and importing happen under an exclusive file lock per set, so pipeline
 jobs that start together compile a set once: the first compiles and caches, the others wait and load.
 
 Determinism: the half-pair scatter writes into PAIR_BLOCKS fixed blocks of consecutive particles (not one
@@ -26,6 +26,7 @@ import importlib.util
 import inspect
 import os
 import re
+import subprocess
 import sys
 from dataclasses import asdict, dataclass
 from functools import lru_cache
@@ -157,7 +158,7 @@ def acc_rows(n_real: int) -> int:
 
 
 TEMPLATE = '''
-@numba.njit("{pack_sig}", parallel=True, cache=True, error_model="numpy")
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def pack({pack_args}):
     """Fill the pair-loop table tab (N_ext, N_COL) from the real particles' arrays.
 
@@ -210,7 +211,7 @@ def pack({pack_args}):
 @if second_order
 
 
-@numba.njit("{gradient_sig}", **PAIR_JIT)
+@numba.njit(**PAIR_JIT)
 def gradients({gradient_args}):
     """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
 
@@ -273,7 +274,7 @@ def gradients({gradient_args}):
 @end
 
 
-@numba.njit("{rates_sig}", **PAIR_JIT)
+@numba.njit(**PAIR_JIT)
 def rates({rates_args}):
     """The effect set's rates of the real particles: dv/dt, div v and the timestep signal speed, and as the
     set names them d(B/rho)/dt and div B (a field), du/dt (the energy equation).
@@ -668,9 +669,11 @@ def source(effects: EffectSet) -> str:
     flags = effects.flags
     cols, accs = columns(effects), accumulators(effects)
     body = _preprocess(TEMPLATE, flags).format(
-        pack_sig=_signature(PACK_ARGS, flags), pack_args=_args(PACK_ARGS, flags),
-        gradient_sig=_signature(GRADIENT_ARGS, flags), gradient_args=_args(GRADIENT_ARGS, flags),
-        rates_sig=_signature(RATES_ARGS, flags), rates_args=_args(RATES_ARGS, flags))
+        pack_args=_args(PACK_ARGS, flags), gradient_args=_args(GRADIENT_ARGS, flags),
+        rates_args=_args(RATES_ARGS, flags))
+    signatures = {"pack": _signature(PACK_ARGS, flags), "rates": _signature(RATES_ARGS, flags)}
+    if effects.second_order:
+        signatures["gradients"] = _signature(GRADIENT_ARGS, flags)
     terms = [name for name in TERMS if re.search(rf"\b{name}\(", body)]
     header = HEADER.format(
         name=effects.name, effects="\n".join(f"{k}: {v}" for k, v in asdict(effects).items()),
@@ -678,7 +681,7 @@ def source(effects: EffectSet) -> str:
         blocks=PAIR_BLOCKS, row_chunks=ROW_CHUNKS, xi_own_h=effects.xi_own_h,
         columns="(" + ", ".join(cols) + ",) = range(%d)" % len(cols), n_col=len(cols),
         accumulators="(" + ", ".join(accs) + ",) = range(%d)" % len(accs), n_acc=len(accs))
-    return header + body
+    return header + body + f"\n\n# compiled by pairloop.pair_loop, each for this signature only\nSIGNATURES = {signatures!r}\n"
 
 
 @lru_cache(maxsize=1)
@@ -715,6 +718,12 @@ def pair_loop(effects: EffectSet):
     Under an exclusive lock on the set's lock file: write the module if it is missing (never rewrite
     it: numba's cache is keyed on its modification time), then import it, which compiles or loads
     the cache. A concurrent job for the same set waits at the lock and then only loads.
+
+    A set that is not in numba's cache is compiled in a child process, and every process, the first
+    too, then loads it from the cache. numba compiles a prange body twice, alone and again inside its
+    caller; a process that compiles runs the first, the cache keeps the second, and with fastmath LLVM
+    may fuse different multiply-adds in the two (docs/as-built.md "Compiled or cached"). So whatever a
+    template's arithmetic, every process runs the same machine code and gives the same bits.
     """
     path = module_path(effects)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -725,11 +734,49 @@ def pair_loop(effects: EffectSet):
                 tmp = path.with_suffix(f".{os.getpid()}.tmp")
                 tmp.write_text(source(effects))
                 os.replace(tmp, path)
-            name = f"spmrepro_pairloops.{path.stem}"
-            spec = importlib.util.spec_from_file_location(name, path)
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[name] = module
-            spec.loader.exec_module(module)
+            module = _import(path)
+            module.compiled_in_child = not _in_cache(module)  # (this process asked for the compile)
+            if module.compiled_in_child:
+                _compile_in_child(path)
+            _compile(module)
         finally:
             fcntl.flock(lock, fcntl.LOCK_UN)
     return module
+
+
+def _import(path: Path):
+    """Execute the generated module: its functions are defined, not yet compiled."""
+    name = f"spmrepro_pairloops.{path.stem}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # the cached code's environment is found by this name
+    spec.loader.exec_module(module)
+    return module
+
+
+def _in_cache(module) -> bool:
+    """Whether numba's disk cache holds every function of the module for its signature (nothing compiled)."""
+    for name, sig in module.SIGNATURES.items():
+        f = getattr(module, name)
+        if f._cache.load_overload(sig, f.targetctx) is None:
+            return False
+    return True
+
+
+def _compile(module) -> None:
+    """Compile (or load from the cache) each function for its signature; then no other signature is accepted."""
+    for name, sig in module.SIGNATURES.items():
+        f = getattr(module, name)
+        f.compile(sig)
+        f.disable_compile()
+
+
+def _compile_in_child(path: Path) -> None:
+    """Compile the module in a child process, which fills numba's disk cache, so that this process loads it."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    code = ("import sys; from pathlib import Path; from spmrepro.sim import pairloop; "
+            "pairloop._compile(pairloop._import(Path(sys.argv[1])))")
+    done = subprocess.run([sys.executable, "-c", code, str(path)], env=env, capture_output=True, text=True)
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["no message"])[-1]
+        raise RuntimeError(f"compiling the pair loop {path.name} failed: {last}")
