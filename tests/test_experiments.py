@@ -164,3 +164,17 @@ def test_experiment_reference_numbers_come_from_code_not_from_the_file(tmp_path)
     moved = {**stored, "values": {**stored["values"], first: stored["values"][first] * (1 + 100 * xref.RTOL_ROUNDOFF) + 1}}
     assert len(xref.check(moved, scans)[0]) == 1
     assert len(xref.check({**stored, "rtol": 1.0, "values": moved["values"]}, scans)[0]) == 1   # a tolerance in the file is ignored
+
+
+def test_experiment_reference_key_is_the_configured_end_not_the_time_reached():
+    """A run that stops when it has relaxed (v_max_below) ends at a time round-off moves: its stored
+    numbers are found under the same key whatever that time, and a run configured to end elsewhere (the
+    CI-sized one) gets a key of its own."""
+    from spmrepro.checks import experiment_reference as xref
+
+    def key(t, t_end):
+        scene = {**WAVE_SCENE, "run": {"t_end": t_end, "stop_when": {"v_max_below": 1e-3}}}
+        return xref._run_key(snapshot(scene, np.zeros((4, 2)), t=t).describe())
+
+    assert key(17.1657130135, 20.0) == key(17.1657130141, 20.0)
+    assert key(3.0, 3.0) != key(17.1657130135, 20.0)

@@ -4,8 +4,11 @@ Which numbers are checked, and how closely, is decided here in code (MEASURES); 
 the values, keyed by experiment, run and configuration. So a check fails if an expected value is missing
 from the file, and editing a tolerance in the file changes nothing.
 
-Each run is identified by the digest of its scene config (every key but `run`, overrides included) and the time
-it ended, so numbers of a CI-sized run are only ever compared with numbers of the same CI-sized configuration.
+Each run is identified by the digest of its scene config (every key but `run`, overrides included) and its
+configured end time run.t_end, so numbers of a CI-sized run are only ever compared with numbers of the same
+CI-sized configuration. Not the time it actually ended: a run that stops when it has relaxed (v_max_below)
+ends at a time that round-off moves, and a key with that time left a stale entry at every re-store (the time
+it ended is a checked measure where it matters, the hydrostatic runs').
 
 Tolerance: the engine gives the same bits on any number of threads (tests/test_sim_threads.py), so on one
 kind of machine every value is reproduced exactly. What remains is the CPU and compiler: numba may fuse
@@ -38,10 +41,14 @@ RTOL_ROUNDOFF = 1e-9
 ATOL = 1e-12
 
 
+def _t_end(run: dict) -> str:
+    return "none" if run["t_end"] is None else f"{run['t_end']:.12g}"
+
+
 def _run_key(run: dict) -> str:
-    """The run's scene digest (every key but `run`) and its end time: a CI-sized run capped earlier (run.t_end)
-    has the same digest as the full one but other numbers."""
-    return f"{run['digest']}/t={run['t']:.12g}"
+    """The run's scene digest (every key but `run`) and its configured end time: a CI-sized run capped earlier
+    (run.t_end) has the same digest as the full one but other numbers."""
+    return f"{run['digest']}/t_end={_t_end(run)}"
 
 
 def expected_entries(scans: dict) -> list[dict]:
@@ -51,11 +58,11 @@ def expected_entries(scans: dict) -> list[dict]:
         if name not in scans:
             continue
         for run in read_measures(scans[name])["runs"]:
-            if "digest" not in run:
-                raise InputError(f"data: {name} was made by an older analyse (no run digest); rebuild it")
+            if "digest" not in run or "t_end" not in run:
+                raise InputError(f"data: {name} was made by an older analyse (no run digest or t_end); rebuild it")
             label = "/".join(f"{k}={run[k]}" for k in ("xi", "beta", "kernel") if run.get(k) is not None)
             for measure in measures:
-                out.append({"id": f"{name}/{label}/{run['particles']}p/t={run['t']:g}/{measure}", "experiment": name,
+                out.append({"id": f"{name}/{label}/{run['particles']}p/t_end={_t_end(run)}/{measure}", "experiment": name,
                             "digest": _run_key(run), "measure": measure, "value": float(run[measure])})
     return out
 

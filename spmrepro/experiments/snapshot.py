@@ -45,10 +45,13 @@ class Snapshot(dict):
         return None if beta is None else float(beta)
 
     def describe(self) -> dict:
-        """The parameters a figure or claim labels this run with; `digest` identifies its full scene config."""
+        """The parameters a figure or claim labels this run with; `digest` identifies its scene config but for
+        `run`, and `t_end` is the configured end (a run may stop earlier: `t`)."""
         from ..sim.run import config_digest
 
-        return {"path": self.path, "digest": config_digest(self.scene), "t": self.t, "steps": self.steps, "xi": self.xi, "kernel": self.kernel, "beta": self.beta,
+        t_end = self.setting("run.t_end")
+        return {"path": self.path, "digest": config_digest(self.scene), "t": self.t, "steps": self.steps,
+                "t_end": None if t_end is None else float(t_end), "xi": self.xi, "kernel": self.kernel, "beta": self.beta,
                 "xi_form": str(self.setting("physics.xi_form", "symmetric")), "particles": int(self["m"].size),
                 "stress": str(self.setting("physics.stress", self.setting("physics.dissipation", "riemann")))}
 
