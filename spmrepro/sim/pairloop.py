@@ -755,10 +755,12 @@ def _import(path: Path):
 
 
 def _in_cache(module) -> bool:
-    """Whether numba's disk cache holds every function of the module for its signature (nothing compiled)."""
+    """Whether numba's disk cache has an entry for every function of the module and its signature (read from
+    the cache's index, which is how the dispatcher's own lookup starts; nothing is loaded or compiled)."""
     for name, sig in module.SIGNATURES.items():
         f = getattr(module, name)
-        if f._cache.load_overload(sig, f.targetctx) is None:
+        f.targetctx.refresh()
+        if f._cache._index_key(sig, f.targetctx.codegen()) not in f._cache._cache_file._load_index():
             return False
     return True
 
