@@ -26,8 +26,9 @@ FULL = Physics(stress="riemann", xi=1.0, eos=Adiabatic(1.4), cleaning=Cleaning()
 
 
 def rates_source(effects):
+    """The generated pair_block and rates (the pair loop's source past pack and gradients)."""
     text = source(effects)
-    return text[text.index("def rates("):]
+    return text[text.index("def pair_block("):]
 
 
 def disturbed(n=12, B=(1.0, 0.5)):
@@ -45,7 +46,7 @@ ART = dict(stress="artificial", xi=1.0)
 WITHOUT = {
     "field": (FULL, Physics(stress="riemann", xi=0.0, eos=Adiabatic(1.4), magnetic=False), ["db", "div_B", "dpsi"],
               ["BX", "BY", "SQRT_RHO", "PSI"], ["INDX", "DISX", "DIVB", "XI"],
-              ["riemann_magnetic_stress", "riemann_resistivity", "riemann_total_pressure", "xi_sums", "cleaning_flux"]),
+              ["riemann_magnetic_stress", "riemann_resistivity", "xi_sums", "cleaning_flux"]),
     "energy equation": (Physics(eos=Adiabatic(1.4), **ART), Physics(**ART), ["du"], ["U"], ["HEAT"],
                         ["work_to_heat", "artificial_conduction"]),
     "cleaning": (FULL, Physics(stress="riemann", xi=1.0, eos=Adiabatic(1.4)), ["dpsi"], ["PSI"], [],
@@ -55,7 +56,8 @@ WITHOUT = {
     "second order": (FULL, Physics(stress="riemann", second_order=False, eos=Adiabatic(1.4), cleaning=Cleaning()),
                      [], ["VOL", "CS2"], [], ["reconstruct", "is_shock", "gradients"]),
     "riemann and artificial": (FULL, Physics(stress="central", eos=Adiabatic(1.4), cleaning=Cleaning()), [],
-                               ["SQRT_RHO", "CS2"], [], ["riemann_total_pressure", "riemann_magnetic_stress"]),
+                               ["SQRT_RHO", "CS2"], [],
+                               ["compressive_states", "acoustic_start", "iterate_pressure", "riemann_magnetic_stress"]),
     "artificial": (Physics(eos=Adiabatic(1.4), **ART), Physics(stress="central", eos=Adiabatic(1.4)), [],
                    ["CS2", "U"], [], ["artificial_viscosity", "artificial_resistivity", "artificial_conduction",
                                       "fast_speed_along"]),

@@ -22,7 +22,7 @@ import math
 
 import numba
 
-from .riemann import alfven_field_star, total_pressure_star
+from .riemann import acoustic_start, alfven_field_star, iterate_pressure  # noqa: F401 (pair-loop terms)
 
 STRESS_KINDS = ("central", "artificial", "riemann")
 C_SHOCK = 3.0  # [I02] first-order switch (spec §6.3)
@@ -108,32 +108,38 @@ def half_jump(qa, qb, slope):
 
 
 @numba.njit(**INLINE)
-def reconstruct(r, ex, ey, ga, gb, rhoa, rhob, pa, pb, vpar_a, vpar_b):
+def reconstruct(r, rhoa, rhob, pa, pb, vpar_a, vpar_b, drho_a, drho_b, dp_a, dp_b, dv_a, dv_b):
     """Second-order states at the pair midpoint (spec §6.3): rho, P and v_par of R (= a) and L (= b).
 
-    ga, gb: the gradient rows (N_GRAD layout) of a and b. v_par is reconstructed only where both
-    velocity slopes along e agree in sign; a non-positive reconstructed rho or P falls back to first order.
+    d*_a, d*_b: the slopes along e of rho, P (e.grad q) and v_par (e.(grad v).e) at a and b. v_par is
+    reconstructed only where both velocity slopes agree in sign; a non-positive reconstructed rho or P
+    falls back to first order. Without branches (selects), so that it vectorises over a chunk of pairs.
     """
-    rho_r = rhoa - half_jump(rhoa, rhob, r * (ga[0] * ex + ga[1] * ey))
-    rho_l = rhob + half_jump(rhoa, rhob, r * (gb[0] * ex + gb[1] * ey))
-    p_r = pa - half_jump(pa, pb, r * (ga[2] * ex + ga[3] * ey))
-    p_l = pb + half_jump(pa, pb, r * (gb[2] * ex + gb[3] * ey))
-    sva = ex * (ga[4] * ex + ga[5] * ey) + ey * (ga[6] * ex + ga[7] * ey)
-    svb = ex * (gb[4] * ex + gb[5] * ey) + ey * (gb[6] * ex + gb[7] * ey)
-    # both reconstructed, then selected: a branch on the slopes' signs (noise in smooth flow) was mispredicted
-    # (-6 % of the GSPM pair loop), the selects return the branch's values bit for bit
-    agree = sva * svb > 0.0
-    v_r_rec = vpar_a - half_jump(vpar_a, vpar_b, r * sva)
-    v_l_rec = vpar_b + half_jump(vpar_a, vpar_b, r * svb)
+    rho_r = rhoa - half_jump(rhoa, rhob, r * drho_a)
+    rho_l = rhob + half_jump(rhoa, rhob, r * drho_b)
+    p_r = pa - half_jump(pa, pb, r * dp_a)
+    p_l = pb + half_jump(pa, pb, r * dp_b)
+    agree = dv_a * dv_b > 0.0
+    v_r_rec = vpar_a - half_jump(vpar_a, vpar_b, r * dv_a)
+    v_l_rec = vpar_b + half_jump(vpar_a, vpar_b, r * dv_b)
     v_r = v_r_rec if agree else vpar_a
     v_l = v_l_rec if agree else vpar_b
-    if rho_r <= 0.0 or rho_l <= 0.0:
-        rho_r = rhoa
-        rho_l = rhob
-    if p_r <= 0.0 or p_l <= 0.0:
-        p_r = pa
-        p_l = pb
-    return rho_r, rho_l, p_r, p_l, v_r, v_l
+    rho_ok = (rho_r > 0.0) & (rho_l > 0.0)
+    p_ok = (p_r > 0.0) & (p_l > 0.0)
+    return (rho_r if rho_ok else rhoa, rho_l if rho_ok else rhob, p_r if p_ok else pa, p_l if p_ok else pb,
+            v_r, v_l)
+
+
+@numba.njit(**INLINE)
+def along(gx, gy, ex, ey):
+    """The slope along e of a scalar with gradient (gx, gy)."""
+    return gx * ex + gy * ey
+
+
+@numba.njit(**INLINE)
+def along2(gxx, gxy, gyx, gyy, ex, ey):
+    """The slope along e of v.e: e.(grad v).e, with (grad v)_ij = d v_i / d x_j."""
+    return ex * (gxx * ex + gxy * ey) + ey * (gyx * ex + gyy * ey)
 
 
 @numba.njit(**INLINE)
@@ -143,25 +149,15 @@ def is_shock(vdote, c2a, c2b):
 
 
 @numba.njit(**INLINE)
-def riemann_total_pressure(gamma, rho_r, rho_l, p_r, p_l, v_r, v_l, bperp_a, bperp_b):
-    """P*_t of the pair's compressive Riemann problem with B_perp in the total pressure (spec §6.4, eq 9)."""
+def compressive_states(gamma, rho_r, rho_l, p_r, p_l, bperp_a, bperp_b):
+    """The sides of the pair's compressive Riemann problem (spec §6.4, eq 9): total pressures
+    P_t = P + B_perp^2/2, Lagrangian impedances C = sqrt(rho (gamma P + B_perp^2)) and effective indices
+    Gamma = C^2 / (rho P_t), as (P_t, C, Gamma) of L, then of R. B_perp = 0 for hydrodynamics."""
     ptr = p_r + 0.5 * bperp_a * bperp_a
     ptl = p_l + 0.5 * bperp_b * bperp_b
-    imp2r = gamma * p_r + bperp_a * bperp_a  # C^2 = rho^2 c_perp^2 = rho (gamma P + B_perp^2)
+    imp2r = gamma * p_r + bperp_a * bperp_a
     imp2l = gamma * p_l + bperp_b * bperp_b
-    cr = math.sqrt(rho_r * imp2r)
-    cl = math.sqrt(rho_l * imp2l)
-    return total_pressure_star(ptl, v_l, cl, imp2l / ptl, ptr, v_r, cr, imp2r / ptr)
-
-
-@numba.njit(**INLINE)
-def riemann_gas_pressure(gamma, rho_r, rho_l, p_r, p_l, v_r, v_l):
-    """P* of the pair's hydrodynamic Riemann problem (spec §6.4 with B = 0)."""
-    imp2r = gamma * p_r
-    imp2l = gamma * p_l
-    cr = math.sqrt(rho_r * imp2r)
-    cl = math.sqrt(rho_l * imp2l)
-    return total_pressure_star(p_l, v_l, cl, imp2l / p_l, p_r, v_r, cr, imp2r / p_r)
+    return ptl, math.sqrt(rho_l * imp2l), imp2l / ptl, ptr, math.sqrt(rho_r * imp2r), imp2r / ptr
 
 
 @numba.njit(**INLINE)

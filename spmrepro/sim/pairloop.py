@@ -38,6 +38,7 @@ from .. import kernels, tabulated_exp
 from . import density, forces, riemann
 
 ROW_CHUNKS = 256  # blocks of consecutive particles sharing the gradients' scratch rows (static, any thread count)
+CHUNK = 72  # pairs per scratch row (not a power of two: the rows fall in different L1 sets)
 PAIR_BLOCKS = 2  # blocks of the half-pair scatter: up to 2 threads share the pair loop (memory: 1.5 N rows)
 
 
@@ -97,6 +98,24 @@ COLUMNS = (
     ("SQRT_RHO", "riemann and magnetic"), ("U", "artificial and adiabatic"), ("PSI", "cleaning"),
     ("VOL", "second_order"),
 )
+# Scratch rows of the pair loop's chunks (CHUNK pairs of one particle's row), each with its condition: the
+# pairs' geometry (e, r, r/h_b, then both sides' slopes), the partners' gathered table values, the
+# Riemann problems' sides and P*, and each pair's terms for the sums (_A: a's side, _B: b's).
+SCRATCH = (
+    ("EX", "True"), ("EY", "True"), ("R", "True"), ("S_B", "True"), ("FA", "True"), ("FB", "True"),
+    ("MASS_B", "True"), ("RHO_B", "True"), ("PRESS_B", "True"), ("A_FAC_B", "True"), ("VX_B", "True"),
+    ("VY_B", "True"), ("CF_B", "True"), ("INV_OMEGA_B", "artificial or riemann"),
+    ("CS2_B", "artificial or second_order"), ("BX_B", "magnetic"), ("BY_B", "magnetic"),
+    ("SQRT_RHO_B", "riemann and magnetic"), ("U_B", "artificial and adiabatic"), ("PSI_B", "cleaning"),
+    *((f"GRAD_B{i}", "second_order") for i in range(8)),
+    *((name, "riemann") for name in ("P_STAR", "ITERATE", "PT_L", "V_L", "C_L", "G_L", "PT_R", "V_R", "C_R",
+                                       "G_R")),
+    ("PF_X", "True"), ("PF_Y", "True"), ("DIVV_A", "True"), ("DIVV_B", "True"), ("SIG", "True"), ("SKIP", "True"),
+    ("HEAT_A", "adiabatic"), ("HEAT_B", "adiabatic and artificial"), ("XI_A", "xi"), ("XI_B", "xi"),
+    ("IND_AX", "magnetic"), ("IND_AY", "magnetic"), ("IND_BX", "magnetic"), ("IND_BY", "magnetic"),
+    ("DIVB_A", "magnetic"), ("DIVB_B", "magnetic"),
+    ("DIS_X", "magnetic and (not central or cleaning)"), ("DIS_Y", "magnetic and (not central or cleaning)"),
+)
 # Accumulator columns of the half-pair scatter (VSIG, a maximum, last).
 ACCUMULATORS = (
     ("FX", "True"), ("FY", "True"), ("DIVV", "True"), ("XI", "xi"), ("INDX", "magnetic"), ("INDY", "magnetic"),
@@ -117,6 +136,10 @@ def accumulators(effects: EffectSet) -> list[str]:
     return _selected(ACCUMULATORS, effects.flags)
 
 
+def scratch(effects: EffectSet) -> list[str]:
+    return _selected(SCRATCH, effects.flags)
+
+
 # Argument lists (name, numba type) of the generated functions, with the condition for each.
 F2 = "float64[:, ::1]"
 F1 = "float64[::1]"
@@ -134,6 +157,13 @@ RATES_ARGS = (
     ("alpha_b", "float64", "artificial and magnetic"), ("alpha_u", "float64", "artificial and adiabatic"),
     ("acc", F2, "True"), ("dv", F2, "True"), ("db", F2, "magnetic"), ("du", F1, "adiabatic"),
     ("div_B", F1, "magnetic"), ("div_v", F1, "True"), ("vsig", F1, "True"),
+)
+BLOCK_ARGS = (
+    ("n_real", "int64", "True"), ("tab", F2, "True"), ("grad", F2, "second_order"), ("partner", I1, "True"),
+    ("start", I1, "True"), ("count", I1, "True"), ("nbr", "int32[::1]", "True"), ("kid", "int64", "True"),
+    ("gamma", "float64", "riemann"), ("alpha_v", "float64", "artificial"),
+    ("alpha_b", "float64", "artificial and magnetic"), ("alpha_u", "float64", "artificial and adiabatic"),
+    ("acc", F2, "True"),
 )
 GRADIENT_ARGS = (("n_real", "int64", "True"), ("tab", F2, "True"), ("start", I1, "True"), ("count", I1, "True"),
                  ("nbr", "int32[::1]", "True"), ("kid", "int64", "True"), ("grad", F2, "True"))
@@ -274,10 +304,10 @@ def gradients({gradient_args}):
 @end
 
 
-@numba.njit(**PAIR_JIT)
-def rates({rates_args}):
-    """The effect set's rates of the real particles: dv/dt, div v and the timestep signal speed, and as the
-    set names them d(B/rho)/dt and div B (a field), du/dt (the energy equation).
+@numba.njit(**BLOCK_JIT)
+def pair_block(c, {block_args}):
+    """Block c of the pair loop: the pair terms of particles [c n_real / PAIR_BLOCKS, (c+1) n_real / PAIR_BLOCKS),
+    summed into the block's rows of acc.
 
     Each physical pair is evaluated once and its terms are added to both particles: block c of PAIR_BLOCKS
     consecutive particles writes b's side into its own rows of acc (rows for particles >= its first,
@@ -286,122 +316,227 @@ def rates({rates_args}):
     image, or -1 for a mirror ghost (the wall's reaction belongs to no particle: the pair is one-sided,
     and the mirror partner computes its own). A pair is taken from the side with the smaller real index;
     periodic images of a particle itself contribute exactly zero and are skipped.
+
+    A row's taken pairs are done in chunks of up to CHUNK, in structure-of-arrays form: one scratch row
+    w[Q : Q + CHUNK] per quantity Q (SCRATCH), at offsets fixed at compile time so that LLVM can prove the
+    rows apart and vectorise the arithmetic. Per chunk: the pairs taken and their separations (scalar);
+    distances and both sides' kernel slopes (vectorised); the partners' table values gathered into rows
+    (scalar); for the riemann stress the reconstruction and the acoustic P* (vectorised), then the
+    iteration for the few pairs that need it (scalar); the pair terms (vectorised); and the sums and the
+    scatter, in row order (scalar), so every sum is taken in the same order whatever the thread count.
     """
-    longest = count.max() if n_real > 0 else 0
-    for c in prange(PAIR_BLOCKS):
-        taken = np.empty(longest, dtype=np.int64)  # the row's pairs this side takes, in row order
-        r_row = np.empty(longest)  # r_ab^2, then r_ab
-        inv_r = np.empty(longest)
-        s_b = np.empty(longest)  # 1 / h_b, then r_ab / h_b
-        fa_row = np.empty(longest)
-        fb_row = np.empty(longest)
-        first = c * n_real // PAIR_BLOCKS
-        base = 0
-        for c2 in range(c):
-            base += n_real - c2 * n_real // PAIR_BLOCKS
-        for row in range(base, base + n_real - first):
-            for i in range(N_ACC):
-                acc[row, i] = 0.0
-        for a in range(first, (c + 1) * n_real // PAIR_BLOCKS):
-            nrow = start[a]
-            kfa = tab[a, KFAC]
-            inv_ha = tab[a, INV_H]
-            rhoa = tab[a, RHO]
-            ioma = tab[a, INV_OMEGA]
-            afa = tab[a, A_FAC]
-            pa = tab[a, PRESS]
-            ma = tab[a, MASS]
-            vax = tab[a, VX]
-            vay = tab[a, VY]
-            # a's values held in locals: LLVM cannot keep them across the stores to acc (possible aliasing)
-            xa = tab[a, X]
-            ya = tab[a, Y]
-            cfa = tab[a, CF]
+    w = np.empty(N_SCRATCH * CHUNK)
+    taken = np.empty(CHUNK, dtype=np.int64)
+    first = c * n_real // PAIR_BLOCKS
+    base = 0
+    for c2 in range(c):
+        base += n_real - c2 * n_real // PAIR_BLOCKS
+    for row in range(base, base + n_real - first):
+        for i in range(N_ACC):
+            acc[row, i] = 0.0
+    for a in range(first, (c + 1) * n_real // PAIR_BLOCKS):
+        nrow = start[a]
+        kfa = tab[a, KFAC]
+        inv_ha = tab[a, INV_H]
+        rhoa = tab[a, RHO]
+        ioma = tab[a, INV_OMEGA]
+        afa = tab[a, A_FAC]
+        pa = tab[a, PRESS]
+        ma = tab[a, MASS]
+        vax = tab[a, VX]
+        vay = tab[a, VY]
+        xa = tab[a, X]
+        ya = tab[a, Y]
+        cfa = tab[a, CF]
             @if artificial or second_order
-            cs2a = tab[a, CS2]
+        cs2a = tab[a, CS2]
             @end
             @if second_order
-            grad_a = grad[a]
+        ga0 = grad[a, 0]
+        ga1 = grad[a, 1]
+        ga2 = grad[a, 2]
+        ga3 = grad[a, 3]
+        ga4 = grad[a, 4]
+        ga5 = grad[a, 5]
+        ga6 = grad[a, 6]
+        ga7 = grad[a, 7]
             @end
             @if riemann and magnetic
-            sqrt_rhoa = tab[a, SQRT_RHO]
+        sqrt_rhoa = tab[a, SQRT_RHO]
             @end
             @if artificial and adiabatic
-            ua = tab[a, U]
+        ua = tab[a, U]
             @end
             @if cleaning
-            psia = tab[a, PSI]
+        psia = tab[a, PSI]
             @end
             @if magnetic
-            bax = tab[a, BX]
-            bay = tab[a, BY]
-            ba2 = bax * bax + bay * bay
+        bax = tab[a, BX]
+        bay = tab[a, BY]
+        ba2 = bax * bax + bay * bay
             @end
-            fx = 0.0
-            fy = 0.0
-            div_va = 0.0
+        fx = 0.0
+        fy = 0.0
+        div_va = 0.0
             @if xi
-            xi_sum = 0.0
+        xi_sum = 0.0
             @end
             @if magnetic
-            indx = 0.0
-            indy = 0.0
-            div_ba = 0.0
+        indx = 0.0
+        indy = 0.0
+        div_ba = 0.0
             @end
             @if magnetic and (not central or cleaning)
-            dissx = 0.0
-            dissy = 0.0
+        dissx = 0.0
+        dissy = 0.0
             @end
             @if adiabatic
-            heat = 0.0
+        heat = 0.0
             @end
-            vmax = cfa
-            n_taken = 0
-            for k in range(count[a]):
+        vmax = cfa
+        end = count[a]
+        k = 0
+        while k < end:
+            m = 0
+            while k < end and m < CHUNK:
                 b = nbr[nrow + k]
+                k += 1
                 t = partner[b]
                 if 0 <= t <= a:
                     continue
                 dx = xa - tab[b, X]
                 dy = ya - tab[b, Y]
-                taken[n_taken] = b
-                r_row[n_taken] = dx * dx + dy * dy
-                s_b[n_taken] = tab[b, INV_H]
-                n_taken += 1
-            # the taken pairs' distances and both sides' kernel slopes f'(r/h_a), f'(r/h_b), in loops that vectorise
-            for j in range(n_taken):
-                r = math.sqrt(r_row[j])
-                r_row[j] = r
-                inv_r[j] = 1.0 / r
-                s_b[j] = r * s_b[j]
-            shape_d1_row(kid, r_row, inv_ha, n_taken, fa_row)
-            shape_d1_row(kid, s_b, 1.0, n_taken, fb_row)
-            for j in range(n_taken):
+                taken[m] = b
+                w[EX + m] = dx
+                w[EY + m] = dy
+                w[R + m] = dx * dx + dy * dy
+                w[S_B + m] = tab[b, INV_H]
+                m += 1
+            for j in range(m):
+                r = math.sqrt(w[R + j])
+                inv_r = 1.0 / r
+                w[R + j] = r
+                w[EX + j] = w[EX + j] * inv_r
+                w[EY + j] = w[EY + j] * inv_r
+                w[S_B + j] = r * w[S_B + j]
+            shape_d1_row(kid, w[R:R + CHUNK], inv_ha, m, w[FA:FA + CHUNK])
+            shape_d1_row(kid, w[S_B:S_B + CHUNK], 1.0, m, w[FB:FB + CHUNK])
+            for j in range(m):
                 b = taken[j]
-                t = partner[b]
-                r = r_row[j]
-                fa = kfa * fa_row[j]
-                fb = tab[b, KFAC] * fb_row[j]
-                if (fa == 0.0 and fb == 0.0) or r == 0.0:
-                    continue
-                dx = xa - tab[b, X]
-                dy = ya - tab[b, Y]
-                ex = dx * inv_r[j]
-                ey = dy * inv_r[j]
-                rhob = tab[b, RHO]
-                pb = tab[b, PRESS]
-                mb = tab[b, MASS]
+                w[FB + j] = tab[b, KFAC] * w[FB + j]
+                w[MASS_B + j] = tab[b, MASS]
+                w[RHO_B + j] = tab[b, RHO]
+                w[PRESS_B + j] = tab[b, PRESS]
+                w[A_FAC_B + j] = tab[b, A_FAC]
+                w[VX_B + j] = tab[b, VX]
+                w[VY_B + j] = tab[b, VY]
+                w[CF_B + j] = tab[b, CF]
+                    @if artificial or riemann
+                w[INV_OMEGA_B + j] = tab[b, INV_OMEGA]
+                    @end
+                    @if artificial or second_order
+                w[CS2_B + j] = tab[b, CS2]
+                    @end
+                    @if magnetic
+                w[BX_B + j] = tab[b, BX]
+                w[BY_B + j] = tab[b, BY]
+                    @end
+                    @if riemann and magnetic
+                w[SQRT_RHO_B + j] = tab[b, SQRT_RHO]
+                    @end
+                    @if artificial and adiabatic
+                w[U_B + j] = tab[b, U]
+                    @end
+                    @if cleaning
+                w[PSI_B + j] = tab[b, PSI]
+                    @end
+                    @if second_order
+                w[GRAD_B0 + j] = grad[b, 0]
+                w[GRAD_B1 + j] = grad[b, 1]
+                w[GRAD_B2 + j] = grad[b, 2]
+                w[GRAD_B3 + j] = grad[b, 3]
+                w[GRAD_B4 + j] = grad[b, 4]
+                w[GRAD_B5 + j] = grad[b, 5]
+                w[GRAD_B6 + j] = grad[b, 6]
+                w[GRAD_B7 + j] = grad[b, 7]
+                    @end
+                @if riemann
+            for j in range(m):
+                ex = w[EX + j]
+                ey = w[EY + j]
+                rhob = w[RHO_B + j]
+                pb = w[PRESS_B + j]
+                vbx = w[VX_B + j]
+                vby = w[VY_B + j]
+                vpar_a = vax * ex + vay * ey
+                vpar_b = vbx * ex + vby * ey
+                    @if magnetic
+                bperp_a = bax * -ey + bay * ex
+                bperp_b = w[BX_B + j] * -ey + w[BY_B + j] * ex
+                    @else
+                bperp_a = 0.0
+                bperp_b = 0.0
+                    @end
+                    @if second_order
+                rho_r, rho_l, p_r, p_l, v_r, v_l = reconstruct(
+                    w[R + j], rhoa, rhob, pa, pb, vpar_a, vpar_b, along(ga0, ga1, ex, ey),
+                    along(w[GRAD_B0 + j], w[GRAD_B1 + j], ex, ey), along(ga2, ga3, ex, ey),
+                    along(w[GRAD_B2 + j], w[GRAD_B3 + j], ex, ey), along2(ga4, ga5, ga6, ga7, ex, ey),
+                    along2(w[GRAD_B4 + j], w[GRAD_B5 + j], w[GRAD_B6 + j], w[GRAD_B7 + j], ex, ey))
+                shock = is_shock(vpar_a - vpar_b, cs2a + bperp_a * bperp_a / rhoa,
+                                 w[CS2_B + j] + bperp_b * bperp_b / rhob)
+                rho_r = rhoa if shock else rho_r
+                rho_l = rhob if shock else rho_l
+                p_r = pa if shock else p_r
+                p_l = pb if shock else p_l
+                v_r = vpar_a if shock else v_r
+                v_l = vpar_b if shock else v_l
+                    @else
+                rho_r = rhoa
+                rho_l = rhob
+                p_r = pa
+                p_l = pb
+                v_r = vpar_a
+                v_l = vpar_b
+                    @end
+                pt_l, c_l, g_l, pt_r, c_r, g_r = compressive_states(gamma, rho_r, rho_l, p_r, p_l, bperp_a,
+                                                                    bperp_b)
+                p_star, iterate = acoustic_start(pt_l, v_l, c_l, pt_r, v_r, c_r)
+                w[P_STAR + j] = p_star
+                w[ITERATE + j] = 1.0 if iterate else 0.0
+                w[PT_L + j] = pt_l
+                w[V_L + j] = v_l
+                w[C_L + j] = c_l
+                w[G_L + j] = g_l
+                w[PT_R + j] = pt_r
+                w[V_R + j] = v_r
+                w[C_R + j] = c_r
+                w[G_R + j] = g_r
+            for j in range(m):
+                if w[ITERATE + j] != 0.0:
+                    w[P_STAR + j] = iterate_pressure(w[P_STAR + j], w[PT_L + j], w[V_L + j], w[C_L + j],
+                                                     w[G_L + j], w[PT_R + j], w[V_R + j], w[C_R + j],
+                                                     w[G_R + j])
+                @end
+            for j in range(m):
+                r = w[R + j]
+                ex = w[EX + j]
+                ey = w[EY + j]
+                fa = kfa * w[FA + j]
+                fb = w[FB + j]
+                rhob = w[RHO_B + j]
+                pb = w[PRESS_B + j]
                 aa = fa * afa
-                ab = fb * tab[b, A_FAC]
+                ab = fb * w[A_FAC_B + j]
                 g = aa + ab
-                vbx = tab[b, VX]
-                vby = tab[b, VY]
+                vbx = w[VX_B + j]
+                vby = w[VY_B + j]
                 vabx = vax - vbx
                 vaby = vay - vby
                 vdote = vabx * ex + vaby * ey
-                @if magnetic
-                bbx = tab[b, BX]
-                bby = tab[b, BY]
+                    @if magnetic
+                bbx = w[BX_B + j]
+                bby = w[BY_B + j]
                 bae = bax * ex + bay * ey
                 bbe = bbx * ex + bby * ey
                 dbx = bax - bbx
@@ -413,165 +548,188 @@ def rates({rates_args}):
                 tay = -pta * ey + bay * bae
                 tbx = -ptb * ex + bbx * bbe
                 tby = -ptb * ey + bby * bbe
-                @else
+                    @else
                 tax = -pa * ex
                 tay = -pa * ey
                 tbx = -pb * ex
                 tby = -pb * ey
-                @end
-                @if artificial or adiabatic
+                    @end
+                    @if artificial or adiabatic
                 stdx = aa * tax + ab * tbx  # the standard (eq 7) pair force
                 stdy = aa * tay + ab * tby
-                @end
-                @if artificial or riemann
-                fbar = 0.5 * (fa * ioma + fb * tab[b, INV_OMEGA])
+                    @end
+                    @if artificial or riemann
+                fbar = 0.5 * (fa * ioma + fb * w[INV_OMEGA_B + j])
                 rhobar = 0.5 * (rhoa + rhob)
-                @end
-                @if central
+                    @end
+                    @if central
                 pfx, pfy = central_stress(g, tax, tay, tbx, tby)
-                @end
-                @if artificial
-                @if magnetic
+                    @end
+                    @if artificial
+                    @if magnetic
                 v_sig = 0.5 * (fast_speed_along(cs2a, bax, bay, ex, ey, rhoa)
-                               + fast_speed_along(tab[b, CS2], bbx, bby, ex, ey, rhob))
-                @else
-                v_sig = 0.5 * (cfa + tab[b, CF])
-                @end
+                               + fast_speed_along(w[CS2_B + j], bbx, bby, ex, ey, rhob))
+                    @else
+                v_sig = 0.5 * (cfa + w[CF_B + j])
+                    @end
                 visc = artificial_viscosity(alpha_v, v_sig, vdote, rhobar, fbar)
                 pfx = stdx + visc * ex
                 pfy = stdy + visc * ey
-                @if magnetic
+                    @if magnetic
                 kres = artificial_resistivity(alpha_b, v_sig, rhobar, fbar)
                 ddx = kres * dbx
                 ddy = kres * dby
-                @end
-                @end
-                @if riemann
-                vpar_a = vax * ex + vay * ey
-                vpar_b = vbx * ex + vby * ey
-                @if magnetic
-                bperp_a = bax * -ey + bay * ex
-                bperp_b = bbx * -ey + bby * ex
-                @end
-                rho_r = rhoa
-                rho_l = rhob
-                p_r = pa
-                p_l = pb
-                v_r = vpar_a
-                v_l = vpar_b
-                @if second_order
-                @if magnetic
-                shock = is_shock(vdote, cs2a + bperp_a * bperp_a / rhoa, tab[b, CS2] + bperp_b * bperp_b / rhob)
-                @else
-                shock = is_shock(vdote, cs2a, tab[b, CS2])
-                @end
-                if not shock:
-                    rho_r, rho_l, p_r, p_l, v_r, v_l = reconstruct(r, ex, ey, grad_a, grad[b], rhoa, rhob, pa, pb,
-                                                                  vpar_a, vpar_b)
-                @end
-                @if magnetic
-                p_star = riemann_total_pressure(gamma, rho_r, rho_l, p_r, p_l, v_r, v_l, bperp_a, bperp_b)
+                    @end
+                    @end
+                    @if riemann
+                p_star = w[P_STAR + j]
+                    @if magnetic
                 pfx, pfy, bpar = riemann_magnetic_stress(
-                    g, p_star, ex, ey, bae, bbe, sqrt_rhoa, tab[b, SQRT_RHO], vax * -ey + vay * ex,
-                    vbx * -ey + vby * ex, bperp_a, bperp_b)
+                    g, p_star, ex, ey, bae, bbe, sqrt_rhoa, w[SQRT_RHO_B + j], vax * -ey + vay * ex,
+                    vbx * -ey + vby * ex, bax * -ey + bay * ex, bbx * -ey + bby * ex)
                 kres = riemann_resistivity(bpar, rhobar, fbar)
                 ddx = kres * (dbx - ex * dbe)
                 ddy = kres * (dby - ey * dbe)
-                @else
-                p_star = riemann_gas_pressure(gamma, rho_r, rho_l, p_r, p_l, v_r, v_l)
+                    @else
                 pfx = g * (-p_star * ex)
                 pfy = g * (-p_star * ey)
-                @end
-                @end
-                @if adiabatic
+                    @end
+                    @end
+                w[PF_X + j] = pfx
+                w[PF_Y + j] = pfy
+                w[DIVV_A + j] = vdote * fa
+                w[DIVV_B + j] = vdote * fb
+                w[SIG + j] = 0.5 * (cfa + w[CF_B + j]) + abs(vdote)
+                w[SKIP + j] = 1.0 if ((fa == 0.0) & (fb == 0.0)) | (r == 0.0) else 0.0
+                    @if adiabatic
                 q = work_to_heat(vabx, vaby, pfx, pfy, stdx, stdy)
-                @if magnetic and not central
-                @if artificial
+                    @if magnetic and not central
+                    @if artificial
                 q += -0.5 * kres * (dbx * dbx + dby * dby)  # resistive heating
-                @else
+                    @else
                 q += -0.5 * kres * ((dbx - ex * dbe) ** 2 + (dby - ey * dbe) ** 2)  # resistive heating
-                @end
-                @end
-                @if artificial
-                cond = artificial_conduction(alpha_u, pa, pb, ua, tab[b, U], rhobar, fbar)
-                heat += mb * (q + cond)
-                @else
-                heat += mb * q
-                @end
-                @end
-                s = 0.5 * (cfa + tab[b, CF]) + abs(vdote)
+                    @end
+                    @end
+                    @if artificial
+                cond = artificial_conduction(alpha_u, pa, pb, ua, w[U_B + j], rhobar, fbar)
+                w[HEAT_A + j] = q + cond
+                w[HEAT_B + j] = q - cond
+                    @else
+                w[HEAT_A + j] = q
+                    @end
+                    @end
+                    @if xi
+                xi_a, xi_b = xi_sums(bae, bbe, aa, ab, fa, fb, afa, w[A_FAC_B + j], XI_OWN_H)
+                w[XI_A + j] = xi_a
+                w[XI_B + j] = xi_b
+                    @end
+                    @if magnetic
+                w[IND_AX + j] = vabx * bae * fa
+                w[IND_AY + j] = vaby * bae * fa
+                w[IND_BX + j] = vabx * bbe * fb
+                w[IND_BY + j] = vaby * bbe * fb
+                w[DIVB_A + j] = dbe * fa
+                w[DIVB_B + j] = dbe * fb
+                    @end
+                    @if cleaning
+                clx, cly = cleaning_flux(psia, w[PSI_B + j], aa, ab, ex, ey)
+                    @end
+                    @if magnetic and not central and cleaning
+                w[DIS_X + j] = ddx - clx
+                w[DIS_Y + j] = ddy - cly
+                    @elif magnetic and not central
+                w[DIS_X + j] = ddx
+                w[DIS_Y + j] = ddy
+                    @elif cleaning
+                w[DIS_X + j] = -clx
+                w[DIS_Y + j] = -cly
+                    @end
+            for j in range(m):
+                if w[SKIP + j] != 0.0:
+                    continue
+                mb = w[MASS_B + j]
+                pfx = w[PF_X + j]
+                pfy = w[PF_Y + j]
+                s = w[SIG + j]
                 fx += mb * pfx
                 fy += mb * pfy
-                div_va += mb * vdote * fa
-                @if xi
-                xi_a, xi_b = xi_sums(bae, bbe, aa, ab, fa, fb, afa, tab[b, A_FAC], XI_OWN_H)
-                xi_sum += mb * xi_a
-                @end
-                @if magnetic
-                indx += mb * vabx * bae * fa
-                indy += mb * vaby * bae * fa
-                div_ba += mb * dbe * fa
-                @end
-                @if magnetic and not central
-                dissx += mb * ddx
-                dissy += mb * ddy
-                @end
-                @if cleaning
-                clx, cly = cleaning_flux(psia, tab[b, PSI], aa, ab, ex, ey)
-                dissx -= mb * clx
-                dissy -= mb * cly
-                @end
+                div_va += mb * w[DIVV_A + j]
+                    @if xi
+                xi_sum += mb * w[XI_A + j]
+                    @end
+                    @if magnetic
+                indx += mb * w[IND_AX + j]
+                indy += mb * w[IND_AY + j]
+                div_ba += mb * w[DIVB_A + j]
+                    @end
+                    @if magnetic and (not central or cleaning)
+                dissx += mb * w[DIS_X + j]
+                dissy += mb * w[DIS_Y + j]
+                    @end
+                    @if adiabatic
+                heat += mb * w[HEAT_A + j]
+                    @end
                 if s > vmax:
                     vmax = s
+                t = partner[taken[j]]
                 if t >= 0:
                     row = base + t - first
                     acc[row, FX] -= ma * pfx
                     acc[row, FY] -= ma * pfy
-                    acc[row, DIVV] += ma * vdote * fb
-                    @if xi
-                    acc[row, XI] -= ma * xi_b
-                    @end
-                    @if magnetic
-                    acc[row, INDX] += ma * vabx * bbe * fb
-                    acc[row, INDY] += ma * vaby * bbe * fb
-                    acc[row, DIVB] += ma * dbe * fb
-                    @end
-                    @if magnetic and not central
-                    acc[row, DISX] -= ma * ddx
-                    acc[row, DISY] -= ma * ddy
-                    @end
-                    @if adiabatic and artificial
-                    acc[row, HEAT] += ma * (q - cond)
-                    @elif adiabatic
-                    acc[row, HEAT] += ma * q
-                    @end
-                    @if cleaning
-                    acc[row, DISX] += ma * clx
-                    acc[row, DISY] += ma * cly
-                    @end
+                    acc[row, DIVV] += ma * w[DIVV_B + j]
+                        @if xi
+                    acc[row, XI] -= ma * w[XI_B + j]
+                        @end
+                        @if magnetic
+                    acc[row, INDX] += ma * w[IND_BX + j]
+                    acc[row, INDY] += ma * w[IND_BY + j]
+                    acc[row, DIVB] += ma * w[DIVB_B + j]
+                        @end
+                        @if magnetic and (not central or cleaning)
+                    acc[row, DISX] -= ma * w[DIS_X + j]
+                    acc[row, DISY] -= ma * w[DIS_Y + j]
+                        @end
+                        @if adiabatic and artificial
+                    acc[row, HEAT] += ma * w[HEAT_B + j]
+                        @elif adiabatic
+                    acc[row, HEAT] += ma * w[HEAT_A + j]
+                        @end
                     if s > acc[row, VSIG]:
                         acc[row, VSIG] = s
-            row = base + a - first
-            acc[row, FX] += fx
-            acc[row, FY] += fy
-            acc[row, DIVV] += div_va
+        row = base + a - first
+        acc[row, FX] += fx
+        acc[row, FY] += fy
+        acc[row, DIVV] += div_va
             @if xi
-            acc[row, XI] += xi_sum
+        acc[row, XI] += xi_sum
             @end
             @if magnetic
-            acc[row, INDX] += indx
-            acc[row, INDY] += indy
-            acc[row, DIVB] += div_ba
+        acc[row, INDX] += indx
+        acc[row, INDY] += indy
+        acc[row, DIVB] += div_ba
             @end
             @if magnetic and (not central or cleaning)
-            acc[row, DISX] += dissx
-            acc[row, DISY] += dissy
+        acc[row, DISX] += dissx
+        acc[row, DISY] += dissy
             @end
             @if adiabatic
-            acc[row, HEAT] += heat
+        acc[row, HEAT] += heat
             @end
-            if vmax > acc[row, VSIG]:
-                acc[row, VSIG] = vmax
+        if vmax > acc[row, VSIG]:
+            acc[row, VSIG] = vmax
+
+
+@numba.njit(**PAIR_JIT)
+def rates({rates_args}):
+    """The effect set's rates of the real particles: dv/dt, div v and the timestep signal speed, and as the
+    set names them d(B/rho)/dt and div B (a field), du/dt (the energy equation).
+
+    The pair blocks (pair_block) in parallel, then their sums added in block order. pair_block is a
+    function of its own, compiled once with the same flags: numba's parfor passes copy the IR of a prange
+    body many times over, and a short body keeps the set's cold compile within bounds.
+    """
+    for c in prange(PAIR_BLOCKS):
+        pair_block(np.int64(c), {block_args})  # (the gufunc's index is unsigned: one signature, one compile)
     for a in prange(n_real):
         tot = acc[a]  # the blocks' sums are reduced into block 0's row (no allocation per particle)
         base = n_real
@@ -607,9 +765,10 @@ def rates({rates_args}):
 '''
 
 # the pair terms of forces.py a loop may call (a set imports only those its source calls)
-TERMS = ("artificial_conduction", "artificial_resistivity", "artificial_viscosity", "central_stress",
-         "cleaning_flux", "fast_speed_along", "is_shock", "reconstruct", "riemann_gas_pressure",
-         "riemann_magnetic_stress", "riemann_resistivity", "riemann_total_pressure", "work_to_heat", "xi_sums")
+TERMS = ("acoustic_start", "along", "along2", "artificial_conduction", "artificial_resistivity",
+         "artificial_viscosity", "central_stress", "cleaning_flux", "compressive_states", "fast_speed_along",
+         "is_shock", "iterate_pressure", "reconstruct", "riemann_magnetic_stress", "riemann_resistivity",
+         "work_to_heat", "xi_sums")
 
 HEADER = '''"""Pair loop for the effect set {name} (generated by spmrepro.sim.pairloop; do not edit).
 
@@ -625,13 +784,18 @@ from spmrepro.kernels import shape_d1_row
 from spmrepro.sim.density import PAIR_JIT, row_distances
 {imports}
 
+BLOCK_JIT = dict(PAIR_JIT, parallel=False)
+
 PAIR_BLOCKS = {blocks}
 ROW_CHUNKS = {row_chunks}
+CHUNK = {chunk}
 XI_OWN_H = {xi_own_h}
 {columns}
 N_COL = {n_col}
 {accumulators}
 N_ACC = {n_acc}
+{scratch}
+N_SCRATCH = {n_scratch}
 '''
 
 
@@ -667,10 +831,10 @@ def _preprocess(text: str, flags: dict[str, bool]) -> str:
 def source(effects: EffectSet) -> str:
     """The generated module's text for this set."""
     flags = effects.flags
-    cols, accs = columns(effects), accumulators(effects)
+    cols, accs, rows = columns(effects), accumulators(effects), scratch(effects)
     body = _preprocess(TEMPLATE, flags).format(
         pack_args=_args(PACK_ARGS, flags), gradient_args=_args(GRADIENT_ARGS, flags),
-        rates_args=_args(RATES_ARGS, flags))
+        rates_args=_args(RATES_ARGS, flags), block_args=_args(BLOCK_ARGS, flags))
     signatures = {"pack": _signature(PACK_ARGS, flags), "rates": _signature(RATES_ARGS, flags)}
     if effects.second_order:
         signatures["gradients"] = _signature(GRADIENT_ARGS, flags)
@@ -680,7 +844,8 @@ def source(effects: EffectSet) -> str:
         imports=f"from spmrepro.sim.forces import {', '.join(terms)}" if terms else "",
         blocks=PAIR_BLOCKS, row_chunks=ROW_CHUNKS, xi_own_h=effects.xi_own_h,
         columns="(" + ", ".join(cols) + ",) = range(%d)" % len(cols), n_col=len(cols),
-        accumulators="(" + ", ".join(accs) + ",) = range(%d)" % len(accs), n_acc=len(accs))
+        accumulators="(" + ", ".join(accs) + ",) = range(%d)" % len(accs), n_acc=len(accs), chunk=CHUNK,
+        scratch="(" + ", ".join(rows) + ",) = range(0, %d, CHUNK)" % (len(rows) * CHUNK), n_scratch=len(rows))
     return header + body + f"\n\n# compiled by pairloop.pair_loop, each for this signature only\nSIGNATURES = {signatures!r}\n"
 
 

@@ -1,8 +1,9 @@
 """Pairwise Riemann problems of GSPM (spec §6.4, §6.5), as numba scalar functions.
 
-`total_pressure_star`: the compressive 1D problem along the pair axis, unknowns (rho, v_par) with
-total pressure P_t = P + B_perp^2/2 (HL units) and an effective index Gamma = rho c_perp^2 / P_t per
-side; the two-shock/rarefaction iteration of van Leer as written in [CW03] eqs 17-23 (spec §6.4).
+`total_pressure_star` (`acoustic_start`, then `iterate_pressure` where the start is not exact): the
+compressive 1D problem along the pair axis, unknowns (rho, v_par) with total pressure
+P_t = P + B_perp^2/2 (HL units) and an effective index Gamma = rho c_perp^2 / P_t per side; the
+two-shock/rarefaction iteration of van Leer as written in [CW03] eqs 17-23 (spec §6.4).
 `alfven_star`: the method of characteristics for the transverse field and velocity (spec §6.5, HL).
 
 Convention (spec §6.2): particle b is the left state L, particle a the right state R, the axis points
@@ -46,18 +47,25 @@ def _wave(x, c, gam):
     return c * e * (1.0 - x) / (1.0 - x ** e), c * x ** a
 
 
-@numba.njit(cache=True, inline="always")
-def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
-    """P* of the compressive Riemann problem (the pair force needs only P*; spec §6.4).
+@numba.njit(inline="always")
+def acoustic_start(pl, vl, cl, pr, vr, cr):
+    """The acoustic (linearised) P* of the compressive problem, and whether it must be iterated (spec §6.4).
 
-    pl, pr: total pressures; vl, vr: velocities along the axis; cl, cr: Lagrangian impedances
-    C = rho c_perp; gl, gr: effective indices Gamma (1 for isothermal gas with B_perp = 0).
-    Iterates until |dP*| < 1e-6 P* or RIEMANN_ITERATIONS updates ([I02]: 5 are enough).
+    The start is exact to O(jump^2): where it lies within ACOUSTIC_LIMIT of both sides' pressures that is
+    below the iteration's tolerance and it is the answer. Written without branches (a select and `&`) so
+    that the pair loop computes it for a chunk of pairs in one vectorised loop.
     """
     floor = PRESSURE_FLOOR * min(pl, pr)
     p = max(floor, (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr))
-    if abs(p - pl) < ACOUSTIC_LIMIT * pl and abs(p - pr) < ACOUSTIC_LIMIT * pr:
-        return p  # the acoustic start is exact to O(jump^2) < 1e-6: no iteration needed
+    acoustic = (abs(p - pl) < ACOUSTIC_LIMIT * pl) & (abs(p - pr) < ACOUSTIC_LIMIT * pr)
+    return p, not acoustic
+
+
+@numba.njit(inline="always")
+def iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr):
+    """P* by the two-shock/rarefaction iteration from the start p ([CW03] eqs 17-23, spec §6.4), until
+    |dP*| < 1e-6 P* or RIEMANN_ITERATIONS updates ([I02]: 5 are enough)."""
+    floor = PRESSURE_FLOOR * min(pl, pr)
     for _ in range(RIEMANN_ITERATIONS):
         wl, zl = _wave(p / pl, cl, gl)
         wr, zr = _wave(p / pr, cr, gr)
@@ -68,6 +76,20 @@ def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
         p = p_new
         if converged:
             break
+    return p
+
+
+@numba.njit(cache=True, inline="always")
+def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
+    """P* of the compressive Riemann problem (the pair force needs only P*; spec §6.4): the acoustic start,
+    iterated where it is not exact. The pair loop calls the two parts in separate passes over a chunk.
+
+    pl, pr: total pressures; vl, vr: velocities along the axis; cl, cr: Lagrangian impedances
+    C = rho c_perp; gl, gr: effective indices Gamma (1 for isothermal gas with B_perp = 0).
+    """
+    p, iterate = acoustic_start(pl, vl, cl, pr, vr, cr)
+    if iterate:
+        p = iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr)
     return p
 
 
