@@ -348,10 +348,10 @@ def pair_block(c, {block_args}):
         xa = tab[a, X]
         ya = tab[a, Y]
         cfa = tab[a, CF]
-            @if artificial or second_order
+        @if artificial or second_order
         cs2a = tab[a, CS2]
-            @end
-            @if second_order
+        @end
+        @if second_order
         ga0 = grad[a, 0]
         ga1 = grad[a, 1]
         ga2 = grad[a, 2]
@@ -360,39 +360,39 @@ def pair_block(c, {block_args}):
         ga5 = grad[a, 5]
         ga6 = grad[a, 6]
         ga7 = grad[a, 7]
-            @end
-            @if riemann and magnetic
+        @end
+        @if riemann and magnetic
         sqrt_rhoa = tab[a, SQRT_RHO]
-            @end
-            @if artificial and adiabatic
+        @end
+        @if artificial and adiabatic
         ua = tab[a, U]
-            @end
-            @if cleaning
+        @end
+        @if cleaning
         psia = tab[a, PSI]
-            @end
-            @if magnetic
+        @end
+        @if magnetic
         bax = tab[a, BX]
         bay = tab[a, BY]
         ba2 = bax * bax + bay * bay
-            @end
+        @end
         fx = 0.0
         fy = 0.0
         div_va = 0.0
-            @if xi
+        @if xi
         xi_sum = 0.0
-            @end
-            @if magnetic
+        @end
+        @if magnetic
         indx = 0.0
         indy = 0.0
         div_ba = 0.0
-            @end
-            @if magnetic and (not central or cleaning)
+        @end
+        @if magnetic and (not central or cleaning)
         dissx = 0.0
         dissy = 0.0
-            @end
-            @if adiabatic
+        @end
+        @if adiabatic
         heat = 0.0
-            @end
+        @end
         vmax = cfa
         end = count[a]
         k = 0
@@ -431,26 +431,26 @@ def pair_block(c, {block_args}):
                 w[VX_B + j] = tab[b, VX]
                 w[VY_B + j] = tab[b, VY]
                 w[CF_B + j] = tab[b, CF]
-                    @if artificial or riemann
+                @if artificial or riemann
                 w[INV_OMEGA_B + j] = tab[b, INV_OMEGA]
-                    @end
-                    @if artificial or second_order
+                @end
+                @if artificial or second_order
                 w[CS2_B + j] = tab[b, CS2]
-                    @end
-                    @if magnetic
+                @end
+                @if magnetic
                 w[BX_B + j] = tab[b, BX]
                 w[BY_B + j] = tab[b, BY]
-                    @end
-                    @if riemann and magnetic
+                @end
+                @if riemann and magnetic
                 w[SQRT_RHO_B + j] = tab[b, SQRT_RHO]
-                    @end
-                    @if artificial and adiabatic
+                @end
+                @if artificial and adiabatic
                 w[U_B + j] = tab[b, U]
-                    @end
-                    @if cleaning
+                @end
+                @if cleaning
                 w[PSI_B + j] = tab[b, PSI]
-                    @end
-                    @if second_order
+                @end
+                @if second_order
                 w[GRAD_B0 + j] = grad[b, 0]
                 w[GRAD_B1 + j] = grad[b, 1]
                 w[GRAD_B2 + j] = grad[b, 2]
@@ -459,8 +459,8 @@ def pair_block(c, {block_args}):
                 w[GRAD_B5 + j] = grad[b, 5]
                 w[GRAD_B6 + j] = grad[b, 6]
                 w[GRAD_B7 + j] = grad[b, 7]
-                    @end
-                @if riemann
+                @end
+            @if riemann
             for j in range(m):
                 ex = w[EX + j]
                 ey = w[EY + j]
@@ -470,14 +470,14 @@ def pair_block(c, {block_args}):
                 vby = w[VY_B + j]
                 vpar_a = vax * ex + vay * ey
                 vpar_b = vbx * ex + vby * ey
-                    @if magnetic
+                @if magnetic
                 bperp_a = bax * -ey + bay * ex
                 bperp_b = w[BX_B + j] * -ey + w[BY_B + j] * ex
-                    @else
+                @else
                 bperp_a = 0.0
                 bperp_b = 0.0
-                    @end
-                    @if second_order
+                @end
+                @if second_order
                 rho_r, rho_l, p_r, p_l, v_r, v_l = reconstruct(
                     w[R + j], rhoa, rhob, pa, pb, vpar_a, vpar_b, along(ga0, ga1, ex, ey),
                     along(w[GRAD_B0 + j], w[GRAD_B1 + j], ex, ey), along(ga2, ga3, ex, ey),
@@ -491,14 +491,14 @@ def pair_block(c, {block_args}):
                 p_l = pb if shock else p_l
                 v_r = vpar_a if shock else v_r
                 v_l = vpar_b if shock else v_l
-                    @else
+                @else
                 rho_r = rhoa
                 rho_l = rhob
                 p_r = pa
                 p_l = pb
                 v_r = vpar_a
                 v_l = vpar_b
-                    @end
+                @end
                 pt_l, c_l, g_l, pt_r, c_r, g_r = compressive_states(gamma, rho_r, rho_l, p_r, p_l, bperp_a,
                                                                     bperp_b)
                 p_star, iterate = acoustic_start(pt_l, v_l, c_l, pt_r, v_r, c_r)
@@ -517,7 +517,7 @@ def pair_block(c, {block_args}):
                     w[P_STAR + j] = iterate_pressure(w[P_STAR + j], w[PT_L + j], w[V_L + j], w[C_L + j],
                                                      w[G_L + j], w[PT_R + j], w[V_R + j], w[C_R + j],
                                                      w[G_R + j])
-                @end
+                                                     @end
             for j in range(m):
                 r = w[R + j]
                 ex = w[EX + j]
@@ -534,7 +534,7 @@ def pair_block(c, {block_args}):
                 vabx = vax - vbx
                 vaby = vay - vby
                 vdote = vabx * ex + vaby * ey
-                    @if magnetic
+                @if magnetic
                 bbx = w[BX_B + j]
                 bby = w[BY_B + j]
                 bae = bax * ex + bay * ey
@@ -548,102 +548,102 @@ def pair_block(c, {block_args}):
                 tay = -pta * ey + bay * bae
                 tbx = -ptb * ex + bbx * bbe
                 tby = -ptb * ey + bby * bbe
-                    @else
+                @else
                 tax = -pa * ex
                 tay = -pa * ey
                 tbx = -pb * ex
                 tby = -pb * ey
-                    @end
-                    @if artificial or adiabatic
+                @end
+                @if artificial or adiabatic
                 stdx = aa * tax + ab * tbx  # the standard (eq 7) pair force
                 stdy = aa * tay + ab * tby
-                    @end
-                    @if artificial or riemann
+                @end
+                @if artificial or riemann
                 fbar = 0.5 * (fa * ioma + fb * w[INV_OMEGA_B + j])
                 rhobar = 0.5 * (rhoa + rhob)
-                    @end
-                    @if central
+                @end
+                @if central
                 pfx, pfy = central_stress(g, tax, tay, tbx, tby)
-                    @end
-                    @if artificial
-                    @if magnetic
+                @end
+                @if artificial
+                @if magnetic
                 v_sig = 0.5 * (fast_speed_along(cs2a, bax, bay, ex, ey, rhoa)
                                + fast_speed_along(w[CS2_B + j], bbx, bby, ex, ey, rhob))
-                    @else
+                @else
                 v_sig = 0.5 * (cfa + w[CF_B + j])
-                    @end
+                @end
                 visc = artificial_viscosity(alpha_v, v_sig, vdote, rhobar, fbar)
                 pfx = stdx + visc * ex
                 pfy = stdy + visc * ey
-                    @if magnetic
+                @if magnetic
                 kres = artificial_resistivity(alpha_b, v_sig, rhobar, fbar)
                 ddx = kres * dbx
                 ddy = kres * dby
-                    @end
-                    @end
-                    @if riemann
+                @end
+                @end
+                @if riemann
                 p_star = w[P_STAR + j]
-                    @if magnetic
+                @if magnetic
                 pfx, pfy, bpar = riemann_magnetic_stress(
                     g, p_star, ex, ey, bae, bbe, sqrt_rhoa, w[SQRT_RHO_B + j], vax * -ey + vay * ex,
                     vbx * -ey + vby * ex, bax * -ey + bay * ex, bbx * -ey + bby * ex)
                 kres = riemann_resistivity(bpar, rhobar, fbar)
                 ddx = kres * (dbx - ex * dbe)
                 ddy = kres * (dby - ey * dbe)
-                    @else
+                @else
                 pfx = g * (-p_star * ex)
                 pfy = g * (-p_star * ey)
-                    @end
-                    @end
+                @end
+                @end
                 w[PF_X + j] = pfx
                 w[PF_Y + j] = pfy
                 w[DIVV_A + j] = vdote * fa
                 w[DIVV_B + j] = vdote * fb
                 w[SIG + j] = 0.5 * (cfa + w[CF_B + j]) + abs(vdote)
                 w[SKIP + j] = 1.0 if ((fa == 0.0) & (fb == 0.0)) | (r == 0.0) else 0.0
-                    @if adiabatic
+                @if adiabatic
                 q = work_to_heat(vabx, vaby, pfx, pfy, stdx, stdy)
-                    @if magnetic and not central
-                    @if artificial
+                @if magnetic and not central
+                @if artificial
                 q += -0.5 * kres * (dbx * dbx + dby * dby)  # resistive heating
-                    @else
+                @else
                 q += -0.5 * kres * ((dbx - ex * dbe) ** 2 + (dby - ey * dbe) ** 2)  # resistive heating
-                    @end
-                    @end
-                    @if artificial
+                @end
+                @end
+                @if artificial
                 cond = artificial_conduction(alpha_u, pa, pb, ua, w[U_B + j], rhobar, fbar)
                 w[HEAT_A + j] = q + cond
                 w[HEAT_B + j] = q - cond
-                    @else
+                @else
                 w[HEAT_A + j] = q
-                    @end
-                    @end
-                    @if xi
+                @end
+                @end
+                @if xi
                 xi_a, xi_b = xi_sums(bae, bbe, aa, ab, fa, fb, afa, w[A_FAC_B + j], XI_OWN_H)
                 w[XI_A + j] = xi_a
                 w[XI_B + j] = xi_b
-                    @end
-                    @if magnetic
+                @end
+                @if magnetic
                 w[IND_AX + j] = vabx * bae * fa
                 w[IND_AY + j] = vaby * bae * fa
                 w[IND_BX + j] = vabx * bbe * fb
                 w[IND_BY + j] = vaby * bbe * fb
                 w[DIVB_A + j] = dbe * fa
                 w[DIVB_B + j] = dbe * fb
-                    @end
-                    @if cleaning
+                @end
+                @if cleaning
                 clx, cly = cleaning_flux(psia, w[PSI_B + j], aa, ab, ex, ey)
-                    @end
-                    @if magnetic and not central and cleaning
+                @end
+                @if magnetic and not central and cleaning
                 w[DIS_X + j] = ddx - clx
                 w[DIS_Y + j] = ddy - cly
-                    @elif magnetic and not central
+                @elif magnetic and not central
                 w[DIS_X + j] = ddx
                 w[DIS_Y + j] = ddy
-                    @elif cleaning
+                @elif cleaning
                 w[DIS_X + j] = -clx
                 w[DIS_Y + j] = -cly
-                    @end
+                @end
             for j in range(m):
                 if w[SKIP + j] != 0.0:
                     continue
@@ -654,21 +654,21 @@ def pair_block(c, {block_args}):
                 fx += mb * pfx
                 fy += mb * pfy
                 div_va += mb * w[DIVV_A + j]
-                    @if xi
+                @if xi
                 xi_sum += mb * w[XI_A + j]
-                    @end
-                    @if magnetic
+                @end
+                @if magnetic
                 indx += mb * w[IND_AX + j]
                 indy += mb * w[IND_AY + j]
                 div_ba += mb * w[DIVB_A + j]
-                    @end
-                    @if magnetic and (not central or cleaning)
+                @end
+                @if magnetic and (not central or cleaning)
                 dissx += mb * w[DIS_X + j]
                 dissy += mb * w[DIS_Y + j]
-                    @end
-                    @if adiabatic
+                @end
+                @if adiabatic
                 heat += mb * w[HEAT_A + j]
-                    @end
+                @end
                 if s > vmax:
                     vmax = s
                 t = partner[taken[j]]
@@ -677,44 +677,44 @@ def pair_block(c, {block_args}):
                     acc[row, FX] -= ma * pfx
                     acc[row, FY] -= ma * pfy
                     acc[row, DIVV] += ma * w[DIVV_B + j]
-                        @if xi
+                    @if xi
                     acc[row, XI] -= ma * w[XI_B + j]
-                        @end
-                        @if magnetic
+                    @end
+                    @if magnetic
                     acc[row, INDX] += ma * w[IND_BX + j]
                     acc[row, INDY] += ma * w[IND_BY + j]
                     acc[row, DIVB] += ma * w[DIVB_B + j]
-                        @end
-                        @if magnetic and (not central or cleaning)
+                    @end
+                    @if magnetic and (not central or cleaning)
                     acc[row, DISX] -= ma * w[DIS_X + j]
                     acc[row, DISY] -= ma * w[DIS_Y + j]
-                        @end
-                        @if adiabatic and artificial
+                    @end
+                    @if adiabatic and artificial
                     acc[row, HEAT] += ma * w[HEAT_B + j]
-                        @elif adiabatic
+                    @elif adiabatic
                     acc[row, HEAT] += ma * w[HEAT_A + j]
-                        @end
+                    @end
                     if s > acc[row, VSIG]:
                         acc[row, VSIG] = s
         row = base + a - first
         acc[row, FX] += fx
         acc[row, FY] += fy
         acc[row, DIVV] += div_va
-            @if xi
+        @if xi
         acc[row, XI] += xi_sum
-            @end
-            @if magnetic
+        @end
+        @if magnetic
         acc[row, INDX] += indx
         acc[row, INDY] += indy
         acc[row, DIVB] += div_ba
-            @end
-            @if magnetic and (not central or cleaning)
+        @end
+        @if magnetic and (not central or cleaning)
         acc[row, DISX] += dissx
         acc[row, DISY] += dissy
-            @end
-            @if adiabatic
+        @end
+        @if adiabatic
         acc[row, HEAT] += heat
-            @end
+        @end
         if vmax > acc[row, VSIG]:
             acc[row, VSIG] = vmax
 
