@@ -158,13 +158,8 @@ RATES_ARGS = (
     ("acc", F2, "True"), ("dv", F2, "True"), ("db", F2, "magnetic"), ("du", F1, "adiabatic"),
     ("div_B", F1, "magnetic"), ("div_v", F1, "True"), ("vsig", F1, "True"),
 )
-BLOCK_ARGS = (
-    ("n_real", "int64", "True"), ("tab", F2, "True"), ("grad", F2, "second_order"), ("partner", I1, "True"),
-    ("start", I1, "True"), ("count", I1, "True"), ("nbr", "int32[::1]", "True"), ("kid", "int64", "True"),
-    ("gamma", "float64", "riemann"), ("alpha_v", "float64", "artificial"),
-    ("alpha_b", "float64", "artificial and magnetic"), ("alpha_u", "float64", "artificial and adiabatic"),
-    ("acc", F2, "True"),
-)
+# pair_block takes rates' inputs but xi (applied in the blocks' reduction) and none of its outputs
+BLOCK_ARGS = tuple(arg for arg in RATES_ARGS if arg[0] not in ("xi", "dv", "db", "du", "div_B", "div_v", "vsig"))
 GRADIENT_ARGS = (("n_real", "int64", "True"), ("tab", F2, "True"), ("start", I1, "True"), ("count", I1, "True"),
                  ("nbr", "int32[::1]", "True"), ("kid", "int64", "True"), ("grad", F2, "True"))
 
