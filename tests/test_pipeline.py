@@ -201,12 +201,35 @@ def test_reference_update_hint_rebuilds_the_missing_data(quick_run):
     assert (data / "lines.npz").is_file()
 
 
+def numpy_runs_avx512() -> bool:
+    """Whether numpy dispatches its AVX-512 code here (X86_V4), as it did where the committed figures were made."""
+    from numpy._core._multiarray_umath import __cpu_features__
+    return bool(__cpu_features__.get("X86_V4"))
+
+
+def raster_only_changes(status: str) -> list[str]:
+    """The modified files of a `git status --porcelain` if each is a PNG whose PDF twin is unmodified and
+    nothing else changed; otherwise the status lines themselves (so the assertion shows them)."""
+    lines = status.splitlines()
+    changed = [line[3:] for line in lines if line.startswith(" M ")]
+    if len(changed) == len(lines) and all(name.endswith(".png") and name[:-4] + ".pdf" not in changed
+                                          for name in changed):
+        return []
+    return lines
+
+
 @pytest.mark.slow
 def test_default_rebuild_leaves_git_status_clean(tmp_path):
     """The linear half of `snakemake --cores 2` at full resolution in a fresh copy (no data, no logs, no
     timings): every committed linear figure is rebuilt byte for byte and nothing new appears outside the
     ignored paths. (The particle half at full resolution takes ~40 min on 2 cores: `snakemake --cores 2`
-    by hand; in CI its quick twin is test_quick_run_leaves_committed_results_untouched.)"""
+    by hand; in CI its quick twin is test_quick_run_leaves_committed_results_untouched.)
+
+    Machine dependence: the committed figures were made where numpy runs its AVX-512 code (X86_V4), whose
+    float64 transcendental functions differ from the AVX2 and baseline ones in the last bit. On a machine
+    without it (session 11: an AVX2 EPYC) fig07.png came out with 818 of 224 296 pixels changed, its right
+    axis edge one pixel over, while every PDF (coordinates written at limited precision) and every other
+    PNG was byte-identical. There the test asks that: only PNGs changed, each with its PDF unchanged."""
     workdir = copy_workflow(tmp_path)
     git = ["git", "-c", "core.autocrlf=false", "-c", "user.name=test", "-c", "user.email=test@localhost"]
     for command in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "fresh clone"]):
@@ -215,7 +238,19 @@ def test_default_rebuild_leaves_git_status_clean(tmp_path):
     log = snakemake(workdir, "--forceall", *linear)      # the committed figures exist: rebuild them from scratch
     assert len(re.findall(r"^Job \d+: figure ", log, re.M)) == len(linear)
     status = subprocess.run([*git, "status", "--porcelain"], cwd=workdir, capture_output=True, text=True, check=True)
-    assert status.stdout == ""
+    if numpy_runs_avx512():
+        assert status.stdout == ""
+    else:
+        assert raster_only_changes(status.stdout) == []
+
+
+def test_raster_only_changes_accepts_only_a_png_with_its_pdf_unchanged():
+    assert raster_only_changes("") == []
+    assert raster_only_changes(" M results/figures/fig07.png\n") == []
+    for status in (" M results/figures/fig07.png\n M results/figures/fig07.pdf\n",
+                   " M results/reference/linear.json\n", "?? results/figures/stray.png\n",
+                   " M results/figures/fig07.png\n?? results/x.txt\n"):
+        assert raster_only_changes(status) == status.splitlines()
 
 
 def test_figure_command_rejects_unknown_figure():

@@ -3,9 +3,11 @@
 `EffectSet` names what the pair loop computes: the stress treatment, second-order reconstruction,
 whether there is a magnetic field (then induction, div B, magnetic stress), the xi correction and its
 form, Dedner cleaning and the energy equation. `pair_loop(effects)` writes a Python module holding
-`pack` (the per-particle table), `gradients` (second order only) and `rates` with only those terms,
-each line taken from TEMPLATE below, and imports it: what a set does not name is not in its source, not
-in its table and not in its accumulator. The terms themselves are the functions of `forces.py`.
+`pack` (the per-particle table), `gradients` (second order only), `pair_block` (the pair terms of one
+block of particles, in structure-of-arrays chunks of a row's pairs) and `rates` (the blocks in parallel,
+then their sums) with only those terms, each line taken from TEMPLATE below, and imports it: what a set
+does not name is not in its source, not in its table, not in its scratch rows and not in its
+accumulator. The terms themselves are the functions of `forces.py` and `riemann.py`.
 
 The module goes to PAIRLOOP_DIR (env SPMREPRO_PAIRLOOP_DIR; default `_pairloops/` next to this file,
 or ~/.cache/spmrepro/pairloops if that is not writable), named by the set and a digest of the template

@@ -1,0 +1,106 @@
+"""Same-run speed of this tree's engine against another revision's (issue 9 item 7 on a shared machine).
+
+The machine's speed swings by up to 2x between hours (and sessions), so an absolute rate says little on
+its own. This runs the full GSPM step at 256^2 in alternating rounds: REV (a git worktree in a temporary
+directory, with its own numba cache) and this tree, each round in a fresh process per tree, the median of
+REPEATS runs per thread count, and prints each round's rates and their ratio.
+
+Each tree is driven through its own bench/engine.py `throughput`, i.e. the benchmark as it stood in that
+tree. The default REV, 093c76f, is the engine issue 9 was filed against ("today 3.25e5 / 5.31e5"); its
+benchmark scene, config/scenes/periodic-box.yaml there, is the set-up of bench/scenes/gspm-blast.yaml here
+(TP12 blast, adiabatic, B_HL = 10, riemann, second order, cleaning, xi = 1, variable h, h = 1.2 dx). The
+issue's targets, 4.5e5 on one thread and 8e5 on two, are then ratios 1.384 and 1.507 to that engine.
+
+Usage: python bench/against.py [--rev 093c76f] [--rounds 3] [--repeats 3] [--n 256]
+Writes bench/results/against.json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "bench" / "results" / "against.json"
+FILED = "093c76f"  # the engine issue 9 was filed against
+TARGET = {"1": 4.5e5, "2": 8e5}  # issue 9 item 7, updates/s of the full GSPM step at 256^2
+
+CHILD = """
+import inspect, json, os, sys
+sys.path.insert(0, {root!r})
+sys.path.insert(0, {root!r} + "/bench")
+import engine as bench
+scene = ("gspm-blast",) if "scene" in inspect.signature(bench.throughput).parameters else ()
+bench.build(*scene, 16).step()  # compile or load the cache outside the timing
+runs = {{t: [bench.throughput(*scene, {n}, t, 1e6)[0] for _ in range({repeats})] for t in (1, 2)}}
+print(json.dumps({{"runs": runs, "load": os.getloadavg()}}))
+"""
+
+
+def rates(root: Path, n: int, repeats: int) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(root))
+    out = subprocess.run([sys.executable, "-c", CHILD.format(root=str(root), n=n, repeats=repeats)], cwd=root,
+                         env=env, capture_output=True, text=True)
+    if out.returncode:
+        sys.exit(f"bench/against.py: the engine of {root} failed: {(out.stderr.strip().splitlines() or ['no output'])[-1]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def stored_rates(rev: str, n: int) -> dict:
+    """The full GSPM step's rates that REV's own bench/results/engine.json holds at n^2, by thread count."""
+    out = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:bench/results/engine.json"], capture_output=True,
+                         text=True)
+    if out.returncode:
+        return {}
+    return {str(row["threads"]): row["updates_per_s_median"] for row in json.loads(out.stdout)["rows"]
+            if row["n"] == n and row.get("scene", "gspm-blast") == "gspm-blast"}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rev", default=FILED)
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--n", type=int, default=256)
+    parser.add_argument("--output", type=Path, default=RESULTS)
+    args = parser.parse_args(argv)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        ref = Path(tmp) / "ref"
+        made = subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(ref), args.rev],
+                              capture_output=True, text=True)
+        if made.returncode:
+            sys.exit(f"bench/against.py: --rev {args.rev}: {(made.stderr.strip().splitlines() or ['git failed'])[-1]}")
+        try:
+            rounds = []
+            for r in range(args.rounds):
+                row = {"ref": rates(ref, args.n, args.repeats), "this": rates(ROOT, args.n, args.repeats)}
+                for t in ("1", "2"):
+                    ref_med = statistics.median(row["ref"]["runs"][t])
+                    this_med = statistics.median(row["this"]["runs"][t])
+                    row[f"ratio_{t}"] = this_med / ref_med
+                    print(f"round {r}, {t} thread(s): {args.rev} {ref_med:.3e}, this tree {this_med:.3e}, "
+                          f"ratio {this_med / ref_med:.3f}  (load {row['this']['load'][0]:.2f})", flush=True)
+                rounds.append(row)
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(ref)], capture_output=True)
+    summary = {t: statistics.median(row[f"ratio_{t}"] for row in rounds) for t in ("1", "2")}
+    stored = stored_rates(args.rev, args.n)
+    for t in ("1", "2"):
+        line = f"{t} thread(s): median ratio {summary[t]:.3f}"
+        if t in stored and args.n == 256:
+            line += (f"; issue 9's target {TARGET[t]:.2e} is {TARGET[t] / stored[t]:.3f} x the {stored[t]:.3e} "
+                     f"that {args.rev}'s bench/results/engine.json holds")
+        print(line)
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text(json.dumps({"rev": args.rev, "n": args.n, "repeats": args.repeats, "rounds": rounds,
+                                       "median_ratio": summary, "rev_stored_rates": stored}, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
