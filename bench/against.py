@@ -42,7 +42,8 @@ print(json.dumps({{"runs": runs, "load": os.getloadavg()}}))
 """
 
 
-def rates(root: Path, n: int, repeats: int) -> dict:
+def measure(root: Path, n: int, repeats: int) -> dict:
+    """The rates of root's engine, {threads: [updates/s per run]}, and the load average after them."""
     env = dict(os.environ, PYTHONPATH=str(root))
     out = subprocess.run([sys.executable, "-c", CHILD.format(root=str(root), n=n, repeats=repeats)], cwd=root,
                          env=env, capture_output=True, text=True)
@@ -61,14 +62,26 @@ def stored_rates(rev: str, n: int) -> dict:
             if row["n"] == n and row.get("scene", "gspm-blast") == "gspm-blast"}
 
 
+def positive(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
+    return value
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rev", default=FILED)
-    parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--n", type=int, default=256)
+    parser.add_argument("--rounds", type=positive, default=3)
+    parser.add_argument("--repeats", type=positive, default=3)
+    parser.add_argument("--n", type=positive, default=256)
     parser.add_argument("--output", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
+    try:  # before the rounds, not after them
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=args.output.parent).close()
+    except OSError as err:
+        parser.error(f"--output {args.output}: {err.filename}: {err.strerror}")
 
     with tempfile.TemporaryDirectory() as tmp:
         ref = Path(tmp) / "ref"
@@ -79,7 +92,7 @@ def main(argv=None):
         try:
             rounds = []
             for r in range(args.rounds):
-                row = {"ref": rates(ref, args.n, args.repeats), "this": rates(ROOT, args.n, args.repeats)}
+                row = {"ref": measure(ref, args.n, args.repeats), "this": measure(ROOT, args.n, args.repeats)}
                 for t in ("1", "2"):
                     ref_med = statistics.median(row["ref"]["runs"][t])
                     this_med = statistics.median(row["this"]["runs"][t])
@@ -97,7 +110,6 @@ def main(argv=None):
             line += (f"; issue 9's target {TARGET[t]:.2e} is {TARGET[t] / stored[t]:.3f} x the {stored[t]:.3e} "
                      f"that {args.rev}'s bench/results/engine.json holds")
         print(line)
-    args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps({"rev": args.rev, "n": args.n, "repeats": args.repeats, "rounds": rounds,
                                        "median_ratio": summary, "rev_stored_rates": stored}, indent=2) + "\n")
 

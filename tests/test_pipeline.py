@@ -225,11 +225,10 @@ def test_default_rebuild_leaves_git_status_clean(tmp_path):
     ignored paths. (The particle half at full resolution takes ~40 min on 2 cores: `snakemake --cores 2`
     by hand; in CI its quick twin is test_quick_run_leaves_committed_results_untouched.)
 
-    Machine dependence: the committed figures were made where numpy runs its AVX-512 code (X86_V4), whose
-    float64 transcendental functions differ from the AVX2 and baseline ones in the last bit. On a machine
-    without it (session 11: an AVX2 EPYC) fig07.png came out with 818 of 224 296 pixels changed, its right
-    axis edge one pixel over, while every PDF (coordinates written at limited precision) and every other
-    PNG was byte-identical. There the test asks that: only PNGs changed, each with its PDF unchanged."""
+    Machine dependence: the committed figures were made where numpy runs its AVX-512 code (X86_V4). On a
+    machine without it (session 11: an AVX2 EPYC) fig07.png came out with 818 of 224 296 pixels changed,
+    its right axis edge one pixel over (numpy cut to its baseline code gave the same bytes as with AVX2),
+    while every PDF (coordinates written at limited precision) and every other PNG was byte-identical. There the test asks that: only PNGs changed, each with its PDF unchanged."""
     workdir = copy_workflow(tmp_path)
     git = ["git", "-c", "core.autocrlf=false", "-c", "user.name=test", "-c", "user.email=test@localhost"]
     for command in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "fresh clone"]):
