@@ -201,23 +201,6 @@ def test_reference_update_hint_rebuilds_the_missing_data(quick_run):
     assert (data / "lines.npz").is_file()
 
 
-def numpy_runs_avx512() -> bool:
-    """Whether numpy dispatches its AVX-512 code here (X86_V4), as it did where the committed figures were made."""
-    from numpy._core._multiarray_umath import __cpu_features__
-    return bool(__cpu_features__.get("X86_V4"))
-
-
-def raster_only_changes(status: str) -> list[str]:
-    """The modified files of a `git status --porcelain` if each is a PNG whose PDF twin is unmodified and
-    nothing else changed; otherwise the status lines themselves (so the assertion shows them)."""
-    lines = status.splitlines()
-    changed = [line[3:] for line in lines if line.startswith(" M ")]
-    if len(changed) == len(lines) and all(name.endswith(".png") and name[:-4] + ".pdf" not in changed
-                                          for name in changed):
-        return []
-    return lines
-
-
 @pytest.mark.slow
 def test_default_rebuild_leaves_git_status_clean(tmp_path):
     """The linear half of `snakemake --cores 2` at full resolution in a fresh copy (no data, no logs, no
@@ -225,10 +208,9 @@ def test_default_rebuild_leaves_git_status_clean(tmp_path):
     ignored paths. (The particle half at full resolution takes ~40 min on 2 cores: `snakemake --cores 2`
     by hand; in CI its quick twin is test_quick_run_leaves_committed_results_untouched.)
 
-    Machine dependence: the committed figures were made where numpy runs its AVX-512 code (X86_V4). On a
-    machine without it (session 11: an AVX2 EPYC) fig07.png came out with 818 of 224 296 pixels changed,
-    its right axis edge one pixel over (numpy cut to its baseline code gave the same bytes as with AVX2),
-    while every PDF (coordinates written at limited precision) and every other PNG was byte-identical. There the test asks that: only PNGs changed, each with its PDF unchanged."""
+    Machine independence: the jobs run numpy's baseline SIMD kernels (NPY_DISABLE_CPU_FEATURES, set in
+    workflow/rules/common.smk), so the bytes are the same on any x86-64 machine. Before that, on a
+    machine without AVX-512 (session 11) fig07.png came out with 818 of 224 296 pixels changed."""
     workdir = copy_workflow(tmp_path)
     git = ["git", "-c", "core.autocrlf=false", "-c", "user.name=test", "-c", "user.email=test@localhost"]
     for command in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "fresh clone"]):
@@ -237,19 +219,29 @@ def test_default_rebuild_leaves_git_status_clean(tmp_path):
     log = snakemake(workdir, "--forceall", *linear)      # the committed figures exist: rebuild them from scratch
     assert len(re.findall(r"^Job \d+: figure ", log, re.M)) == len(linear)
     status = subprocess.run([*git, "status", "--porcelain"], cwd=workdir, capture_output=True, text=True, check=True)
-    if numpy_runs_avx512():
-        assert status.stdout == ""
-    else:
-        assert raster_only_changes(status.stdout) == []
+    assert status.stdout == ""
 
 
-def test_raster_only_changes_accepts_only_a_png_with_its_pdf_unchanged():
-    assert raster_only_changes("") == []
-    assert raster_only_changes(" M results/figures/fig07.png\n") == []
-    for status in (" M results/figures/fig07.png\n M results/figures/fig07.pdf\n",
-                   " M results/reference/linear.json\n", "?? results/figures/stray.png\n",
-                   " M results/figures/fig07.png\n?? results/x.txt\n"):
-        assert raster_only_changes(status) == status.splitlines()
+PROBE = """
+from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+print(" ".join(f for f in __cpu_dispatch__ if __cpu_features__[f]) or "baseline")
+"""
+
+
+def test_jobs_run_numpys_baseline_kernels(tmp_path):
+    """A job of the pipeline (workflow/rules/common.smk) runs with every SIMD target numpy dispatches
+    switched off, whatever this machine has: the same numpy kernels, and so the same bits, on any CPU."""
+    shutil.copytree(ROOT / "workflow", tmp_path / "workflow")
+    shutil.copytree(ROOT / "config", tmp_path / "config")
+    (tmp_path / "probe.py").write_text(PROBE)
+    (tmp_path / "Snakefile").write_text('configfile: "config/config.yaml"\ninclude: "workflow/rules/common.smk"\n\n'
+                                        'rule probe:\n    output: "targets.txt"\n'
+                                        f'    shell: "{sys.executable} probe.py > {{output}}"\n')
+    env = {k: v for k, v in env_for(tmp_path).items() if k != "NPY_DISABLE_CPU_FEATURES"}
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "targets.txt"], cwd=tmp_path, env=env,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (tmp_path / "targets.txt").read_text().strip() == "baseline"
 
 
 def test_figure_command_rejects_unknown_figure():

@@ -174,3 +174,11 @@ def test_periodic_wrap_is_numpys_floored_remainder():
     want = -0.5 + np.mod(x[:, 0] + 0.5, 1.0)
     wrap_axis(x, 0, -0.5, 1.0)
     assert np.array_equal(x[:, 0].view(np.uint64), want.view(np.uint64))
+
+
+@pytest.mark.parametrize("skin", [1.0, 0.9])
+def test_search_skin_must_exceed_one(skin):
+    """With hs = h the density solve's request for a wider search (Engine._density) could never be met."""
+    from spmrepro.errors import InputError
+    with pytest.raises(InputError, match=rf"^search_skin: must exceed 1, got {skin}$"):
+        Physics(search_skin=skin)

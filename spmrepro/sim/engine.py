@@ -68,6 +68,8 @@ class Physics:
             raise InputError(f"physics.xi: must be in [0, 1], got {self.xi!r}")
         if not self.h_fact > 0:
             raise InputError(f"h_fact: must be positive, got {self.h_fact!r}")
+        if not self.search_skin > 1:  # the widening in Engine._density grows hs by this factor
+            raise InputError(f"search_skin: must exceed 1, got {self.search_skin!r}")
         if not 0 < self.courant <= 1:
             raise InputError(f"run.courant: must be in (0, 1], got {self.courant!r}")
 

@@ -34,11 +34,20 @@ except InputError as err:
 
 # Rules call `spmrepro`: put the console script next to the Python running snakemake first on PATH,
 # so `.venv/bin/snakemake` works without activating the venv.
+os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"
+# The same bits on every machine: numpy picks its SIMD kernels at import by the CPU, and they round
+# differently in the last bit (AVX2 tanh against the baseline one; the AVX-512 kernels moved fig07.png's
+# axis edge by a pixel). Jobs run with every dispatched target switched off, so they compute with the
+# baseline kernels, the same machine code on any CPU of the architecture (docs/as-built.md, "Session 12,
+# changed"; tests/test_pipeline.py::test_jobs_run_numpys_baseline_kernels). A value the user sets is kept.
+from numpy._core._multiarray_umath import __cpu_dispatch__ as _NUMPY_DISPATCHED  # X86_V3 X86_V4 AVX512_ICL AVX512_SPR
+
+os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", " ".join(_NUMPY_DISPATCHED))
+
+
 envvars:
     "PATH",
-
-
-os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"
+    "NPY_DISABLE_CPU_FEATURES",
 
 ENV = "../envs/spmrepro.yaml"
 
