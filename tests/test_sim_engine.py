@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from spmrepro.errors import InputError
 from spmrepro.kernels import get_kernel
 from spmrepro.sim.effects import Adiabatic, Cleaning, Isothermal
 from spmrepro.sim.engine import Engine, GuardError, Physics
@@ -179,6 +180,5 @@ def test_periodic_wrap_is_numpys_floored_remainder():
 @pytest.mark.parametrize("skin", [1.0, 0.9])
 def test_search_skin_must_exceed_one(skin):
     """With hs = h the density solve's request for a wider search (Engine._density) could never be met."""
-    from spmrepro.errors import InputError
     with pytest.raises(InputError, match=rf"^search_skin: must exceed 1, got {skin}$"):
         Physics(search_skin=skin)
