@@ -1,9 +1,15 @@
-"""Cell-list neighbours against brute force, with strongly varying smoothing lengths (spec §9)."""
+"""Cell-list neighbours against brute force, with strongly varying smoothing lengths (spec §9), through the
+pass the engine runs: density.solve_density scans each row and solves its density at once."""
 import numpy as np
 import pytest
 
-from spmrepro.sim.neighbours import find_neighbours, make_ghosts, row_layout
+from spmrepro.kernels import get_kernel
+from spmrepro.sim.density import CONVERGED, solve_density
+from spmrepro.sim.neighbours import make_ghosts, row_layout
 from spmrepro.sim.state import PERIODIC, WALL, Box
+
+KERNEL = get_kernel("truncated-gaussian")
+RADIUS = KERNEL.support
 
 
 def brute_force(x, hs, n_real, radius):
@@ -14,43 +20,86 @@ def brute_force(x, hs, n_real, radius):
     return [set(np.flatnonzero(row)) for row in hits]
 
 
+def rows_and_density(x_ext, hs_ext, n, previous=None):
+    """The engine's pass at fixed h = hs (variable_h off), unit masses."""
+    h, rho, omega = hs_ext[:n].copy(), np.empty(n), np.empty(n)
+    nl, status, _ = solve_density(x_ext, hs_ext, np.ones(x_ext.shape[0]), n, RADIUS, KERNEL.kid, KERNEL.norm(2), 1.2,
+                                  1e-4, False, h, rho, omega, previous)
+    assert (status == CONVERGED).all()
+    return nl, rho
+
+
+def extended(x, hs, box):
+    ghosts = make_ghosts(x, box, RADIUS * hs.max())
+    return np.concatenate([x, ghosts.x]), np.concatenate([hs, hs[ghosts.parent]])
+
+
 @pytest.mark.parametrize("contrast", [1.0, 4.0, 20.0])
 @pytest.mark.parametrize("boundary", [(PERIODIC, PERIODIC), (WALL, PERIODIC)])
 def test_cell_list_matches_brute_force(contrast, boundary):
+    """The rows are the brute-force neighbour sets, and each density is the sum over its own row:
+    rho_a = sum_b m_b W(r_ab, h_a) with the self term, to the sum's round-off (a few ulps of ~50 terms)."""
     rng = np.random.default_rng(7)
     box = Box((0.0, 0.0), (1.0, 0.6), boundary)
     n = 400
     x = rng.random((n, 2)) * [1.0, 0.6]
     hs = 0.02 * (1.0 + (contrast - 1.0) * (x[:, 0] > 0.5) * rng.random(n))  # h varies by up to `contrast`
-    radius = 3.1
-    ghosts = make_ghosts(x, box, radius * hs.max())
-    x_ext = np.concatenate([x, ghosts.x])
-    hs_ext = np.concatenate([hs, hs[ghosts.parent]])
-    nl = find_neighbours(x_ext, hs_ext, n, radius)
-    expected = brute_force(x_ext, hs_ext, n, radius)
+    x_ext, hs_ext = extended(x, hs, box)
+    nl, rho = rows_and_density(x_ext, hs_ext, n)
+    expected = brute_force(x_ext, hs_ext, n, RADIUS)
     for a in range(n):
         assert set(nl.row(a)) == expected[a]
+        r = np.hypot(*(x_ext[sorted(expected[a])] - x_ext[a]).T)
+        assert rho[a] == pytest.approx(KERNEL.W(0.0, hs[a]) + KERNEL.W(r, hs[a]).sum(), rel=1e-13)
 
 
 def test_reused_rows_regrow_and_shrink():
     """A list built into the last list's rows (as every step does): rows that outgrow their room and rows
-    left with far more room than they need are laid out again, and every row still matches brute force."""
+    left with far more room than they need are laid out again, the pass repeated, and every row still
+    matches brute force, with its density that of the final rows."""
     rng = np.random.default_rng(11)
     box = Box((0.0, 0.0), (1.0, 1.0), (PERIODIC, PERIODIC))
     n = 300
     x = rng.random((n, 2))
-    radius = 3.1
     nl = None
     buffers = []
     for scale in (1.0, 1.6, 1.6, 0.7):  # grow, the same again (rows reused as they are), shrink
         hs = 0.02 * scale * (1.0 + (x[:, 0] > 0.5))
-        ghosts = make_ghosts(x, box, radius * hs.max())
-        x_ext = np.concatenate([x, ghosts.x])
-        hs_ext = np.concatenate([hs, hs[ghosts.parent]])
-        nl = find_neighbours(x_ext, hs_ext, n, radius, nl)
+        x_ext, hs_ext = extended(x, hs, box)
+        nl, rho = rows_and_density(x_ext, hs_ext, n, nl)
         buffers.append(nl.nbr)
-        expected = brute_force(x_ext, hs_ext, n, radius)
+        fresh, rho_fresh = rows_and_density(x_ext, hs_ext, n)
+        expected = brute_force(x_ext, hs_ext, n, RADIUS)
         assert all(set(nl.row(a)) == expected[a] for a in range(n))
+        assert all(np.array_equal(nl.row(a), fresh.row(a)) for a in range(n))
+        assert np.array_equal(rho, rho_fresh)  # the same bits as a list built from nothing
         assert (nl.count <= np.diff(nl.start)).all() and nl.start[-1] == nl.nbr.size
         assert nl.start[-1] <= 1.25 * row_layout(nl.count)[-1]  # never far more room than the counts need
     assert buffers[1] is not buffers[0] and buffers[2] is buffers[1] and buffers[3] is not buffers[2]
+
+
+def test_a_repeated_pass_solves_from_the_initial_guess():
+    """Variable h: when some rows outgrow their room, the pass that has solved the others is repeated, and
+    h, rho and Omega come out bit for bit those of a pass into rows that fit at once."""
+    rng = np.random.default_rng(3)
+    box = Box((0.0, 0.0), (1.0, 1.0), (PERIODIC, PERIODIC))
+    n = 300
+    x = rng.random((n, 2))
+    guess = np.full(n, 1.2 / np.sqrt(n))  # h_fact (m / rho)^(1/2) at the mean density, unit masses
+    hs = 2.0 * guess * (1.0 + 0.2 * (x[:, 0] > 0.5))
+
+    def solve(hs, previous):
+        x_ext, hs_ext = extended(x, hs, box)
+        h, rho, omega = guess.copy(), np.empty(n), np.empty(n)
+        nl, status, _ = solve_density(x_ext, hs_ext, np.ones(x_ext.shape[0]), n, RADIUS, KERNEL.kid, KERNEL.norm(2),
+                                      1.2, 1e-4, True, h, rho, omega, previous)
+        assert (status == CONVERGED).all()
+        return nl, np.concatenate([h, rho, omega])
+
+    narrow, _ = solve(hs / 1.1, None)
+    grew = (brute_force(*extended(x, hs, box), n, RADIUS), np.diff(narrow.start))
+    outgrown = sum(len(row) > room for row, room in zip(*grew))
+    assert 0 < outgrown < n  # some rows are solved in the first pass and solved again in the second
+    _, result = solve(hs, narrow)
+    _, expected = solve(hs, None)
+    assert np.array_equal(result, expected)

@@ -7,8 +7,10 @@ kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or
 replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS.
 Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
 
-The distances r_ab do not change while h_a is iterated, so each row's are computed once into a
-scratch row (bit-identical sums). The kernel slopes are not kept: the gradient and force loops take
+The neighbour search and the solve are one pass (solve_density): a particle's row is scanned
+(neighbours.scan_row), its squared distances kept in a scratch row, and its h iterated from them at
+once, while the row and its neighbours' positions are in cache; the distances do not change while h_a
+is iterated. The kernel slopes are not kept: the gradient and force loops take
 their own (8 bytes per neighbour slot, a third of a particle's memory; docs/as-built.md "Not keeping
 the kernel slopes").
 """
@@ -21,6 +23,7 @@ import numpy as np
 from numba import prange
 
 from ..kernels import shape_slope_dh, shape_slope_dh_row
+from .neighbours import NeighbourList, fill_rows, scan_row
 
 JIT = dict(cache=True, error_model="numpy")
 # The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
@@ -42,8 +45,8 @@ CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
 
 @numba.njit(inline="always")
 def row_distances(a, x, start, count, nbr, r):
-    """r[k] = |x_a - x_b| for the neighbours b = nbr[start[a] + k] (fixed while h_a is iterated); x: any
-    (N, >= 2) array with the positions in columns 0 and 1 (the pair-loop table too)."""
+    """r[k] = |x_a - x_b| for the neighbours b = nbr[start[a] + k]; x: any (N, >= 2) array with the
+    positions in columns 0 and 1 (the pair loop's gradients read them from its table)."""
     row = start[a]
     for k in range(count[a]):
         b = nbr[row + k]
@@ -73,60 +76,105 @@ def _sums(a, h, r, m, start, count, nbr, kid, cnorm, f, d1, f_dh):
     return cnorm * w * inv_h * inv_h, cnorm * dw * inv_h * inv_h * inv_h
 
 
-@numba.njit(**DENSITY_JIT)
-def solve_density(n_real, x, m, h, hs, start, count, nbr, kid, cnorm, h_fact, tol, variable_h, rho, omega, status):
-    """Fill rho, omega and (if variable_h) h for the real particles, in place.
+@numba.njit(inline="always")
+def _solve_row(a, r, m, h_guess, hs, start, count, nbr, kid, cnorm, h_fact, tol, variable_h, h, rho, omega, status,
+               w_row, d1_row, dh_row):
+    """rho_a, Omega_a and (if variable_h) h_a from a's row and its distances r; returns the evaluations taken.
 
-    h holds the initial guess on entry; hs is the search length of the neighbour list (h may not exceed
-    it: status NEEDS_WIDER_SEARCH asks the caller to rebuild the list). status[a] = CONVERGED,
-    NEEDS_WIDER_SEARCH or NOT_CONVERGED; returns the largest iteration count. start, count, nbr: the
-    neighbour rows (neighbours.NeighbourList).
+    Starts from h_guess[a] (at most the search length hs[a]); status[a] = CONVERGED, NEEDS_WIDER_SEARCH
+    (h_a would exceed hs[a]) or NOT_CONVERGED.
     """
+    target = m[a] * h_fact * h_fact
+    ha = min(h_guess[a], hs[a])
+    lo = 0.0
+    hi = hs[a]
+    hi_tried = False
+    status[a] = NOT_CONVERGED
+    evaluations = 0
+    for it in range(MAX_ITERATIONS):
+        rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, w_row, d1_row, dh_row)
+        if not variable_h:  # (one call site of _sums: each inlined copy costs compile time)
+            rho[a] = rh
+            omega[a] = 1.0
+            status[a] = CONVERGED
+            break
+        evaluations = it + 1
+        f = target / (ha * ha) - rh
+        if f > 0.0:
+            lo = ha
+            if ha >= hs[a]:
+                status[a] = NEEDS_WIDER_SEARCH
+                break
+        else:
+            hi = ha
+            hi_tried = True
+        om = 1.0 + ha * drdh / (2.0 * rh)
+        fprime = -2.0 * target / (ha * ha * ha) - drdh
+        step = -f / fprime if fprime < 0.0 else 0.0
+        if om > 0.0 and fprime < 0.0 and (abs(step) < tol * ha or hi - lo < tol * ha):
+            rho[a] = rh
+            omega[a] = om
+            h[a] = ha
+            status[a] = CONVERGED
+            break
+        trial = ha + step
+        if om <= 0.0 or fprime >= 0.0 or not (lo < trial < hi) or it >= NEWTON_ITERATIONS:
+            trial = hs[a] if (not hi_tried and trial >= hi) else 0.5 * (lo + hi)
+        ha = trial
+    if status[a] != CONVERGED:
+        h[a] = ha
+    return evaluations
+
+
+@numba.njit(**DENSITY_JIT)
+def _rows_and_density(n_real, x, hs, radius, lo, cell, ncx, ncy, cstart, order, hmax, hs_max, pts, start, count, nbr,
+                      m, h_guess, kid, cnorm, h_fact, tol, variable_h, h, rho, omega, status):
+    """One pass: each real particle's neighbour row (neighbours.scan_row), then at once its density solve
+    from the row's distances; returns the largest number of evaluations. A row that does not fit its room
+    is only counted (status NOT_CONVERGED): the caller lays the rows out again and repeats the pass."""
     iterations = np.zeros(n_real, dtype=np.int64)
-    longest = count.max() if n_real > 0 else 0
+    room = 0
+    for a in range(n_real):
+        room = max(room, start[a + 1] - start[a])
     for chunk in prange(SOLVE_CHUNKS):
-        r = np.empty(longest)  # |x_a - x_b| of a row, reused by the chunk's particles
-        w_row = np.empty(longest)  # its kernel values and h-derivatives
-        d1_row = np.empty(longest)
-        dh_row = np.empty(longest)
+        r = np.empty(room)  # |x_a - x_b|^2, then |x_a - x_b|, of a row, reused by the chunk's particles
+        w_row = np.empty(room)  # its kernel values and h-derivatives
+        d1_row = np.empty(room)
+        dh_row = np.empty(room)
         for a in range(chunk * n_real // SOLVE_CHUNKS, (chunk + 1) * n_real // SOLVE_CHUNKS):
-            row_distances(a, x, start, count, nbr, r)
-            target = m[a] * h_fact * h_fact
-            ha = min(h[a], hs[a])
-            lo = 0.0
-            hi = hs[a]
-            hi_tried = False
-            status[a] = NOT_CONVERGED
-            for it in range(MAX_ITERATIONS):
-                rh, drdh = _sums(a, ha, r, m, start, count, nbr, kid, cnorm, w_row, d1_row, dh_row)
-                if not variable_h:  # (one call site of _sums: each inlined copy costs compile time)
-                    rho[a] = rh
-                    omega[a] = 1.0
-                    status[a] = CONVERGED
-                    break
-                iterations[a] = it + 1
-                f = target / (ha * ha) - rh
-                if f > 0.0:
-                    lo = ha
-                    if ha >= hs[a]:
-                        status[a] = NEEDS_WIDER_SEARCH
-                        break
-                else:
-                    hi = ha
-                    hi_tried = True
-                om = 1.0 + ha * drdh / (2.0 * rh)
-                fprime = -2.0 * target / (ha * ha * ha) - drdh
-                step = -f / fprime if fprime < 0.0 else 0.0
-                if om > 0.0 and fprime < 0.0 and (abs(step) < tol * ha or hi - lo < tol * ha):
-                    rho[a] = rh
-                    omega[a] = om
-                    h[a] = ha
-                    status[a] = CONVERGED
-                    break
-                trial = ha + step
-                if om <= 0.0 or fprime >= 0.0 or not (lo < trial < hi) or it >= NEWTON_ITERATIONS:
-                    trial = hs[a] if (not hi_tried and trial >= hi) else 0.5 * (lo + hi)
-                ha = trial
-            if status[a] != CONVERGED:
-                h[a] = ha
+            row = start[a]
+            cap = start[a + 1] - row
+            c = scan_row(a, x, hs, radius, lo, cell, ncx, ncy, cstart, order, hmax, hs_max, pts, row, cap, nbr, r)
+            count[a] = c
+            if c > cap:
+                status[a] = NOT_CONVERGED
+                continue
+            for k in range(c):
+                r[k] = math.sqrt(r[k])
+            iterations[a] = _solve_row(a, r, m, h_guess, hs, start, count, nbr, kid, cnorm, h_fact, tol, variable_h,
+                                       h, rho, omega, status, w_row, d1_row, dh_row)
     return iterations.max() if n_real > 0 else 0
+
+
+def solve_density(x_ext: np.ndarray, hs_ext: np.ndarray, m_ext: np.ndarray, n_real: int, radius: float, kid: int,
+                  cnorm: float, h_fact: float, tol: float, variable_h: bool, h: np.ndarray, rho: np.ndarray,
+                  omega: np.ndarray, previous: NeighbourList | None = None) -> tuple[NeighbourList, np.ndarray, int]:
+    """The neighbour rows of the real particles (neighbours.fill_rows) and, in the same pass, rho, omega and
+    (if variable_h) h for each of them, in place.
+
+    x_ext, hs_ext, m_ext: positions, search lengths and masses of the real and ghost particles; h holds the
+    initial guess on entry (every pass starts from it), and h may not exceed the search length: status
+    NEEDS_WIDER_SEARCH asks the caller to widen it. Returns the list, status (N,) (CONVERGED,
+    NEEDS_WIDER_SEARCH or NOT_CONVERGED) and the largest number of evaluations a particle took.
+    """
+    h_guess = h.copy()
+    status = np.empty(n_real, dtype=np.int64)
+    iterations = 0
+
+    def scan(cells, start, count, nbr):
+        nonlocal iterations
+        iterations = _rows_and_density(n_real, x_ext, hs_ext, radius, *cells.arguments(), start, count, nbr, m_ext,
+                                       h_guess, kid, cnorm, h_fact, tol, variable_h, h, rho, omega, status)
+
+    nl = fill_rows(x_ext, hs_ext, n_real, radius, previous, scan)
+    return nl, status, int(iterations)

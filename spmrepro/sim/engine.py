@@ -20,7 +20,7 @@ from . import guards, leapfrog
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .forces import N_GRAD, STRESS_KINDS, reflect_gradients
 from .guards import GuardError
-from .neighbours import make_ghosts, find_neighbours
+from .neighbours import make_ghosts
 from .pairloop import EffectSet, acc_rows, arguments, PACK_ARGS, RATES_ARGS, pair_loop
 from .state import Box, State
 
@@ -136,11 +136,10 @@ class Engine:
             parent = np.concatenate([np.arange(s.n), ghosts.parent])
             x_ext = np.concatenate([s.x, ghosts.x])
             # the last list is handed over (no reference kept here), so a rebuild can free it before allocating
-            nl = self._neighbours = find_neighbours(x_ext, hs[parent], s.n, self.radius, self._hand_over())
-            status = np.empty(s.n, dtype=np.int64)
-            iterations = _density.solve_density(
-                s.n, x_ext, s.m[parent], s.h, hs, nl.start, nl.count, nl.nbr, self.physics.kernel.kid, self.cnorm,
-                ph.h_fact, ph.density_tolerance, ph.variable_h, s.rho, s.omega, status)
+            nl, status, iterations = _density.solve_density(
+                x_ext, hs[parent], s.m[parent], s.n, self.radius, ph.kernel.kid, self.cnorm, ph.h_fact,
+                ph.density_tolerance, ph.variable_h, s.h, s.rho, s.omega, self._hand_over())
+            self._neighbours = nl
             if not (status == _density.NEEDS_WIDER_SEARCH).any():
                 break
             hs = np.maximum(hs, s.h * ph.search_skin)
@@ -229,8 +228,7 @@ class Engine:
         if self._old is None:
             self._old = {q: np.empty_like(getattr(s, q)) for q in evolved}  # reused: no allocation per step
         for q, rate in evolved.items():
-            np.copyto(self._old[q], getattr(s, q))
-            leapfrog.kick(getattr(s, q), rate, dt)
+            leapfrog.kick(getattr(s, q), self._old[q], rate, dt)
         if ph.variable_h:
             leapfrog.predict_h(s.h, r0.div_v, 0.5 * dt)
         s.t += dt

@@ -15,6 +15,7 @@ from numba import prange
 
 JIT = dict(cache=True, error_model="numpy")
 PAR_JIT = dict(JIT, parallel=True)  # elementwise loops: the same operations on any number of threads
+TIMESTEP_BLOCKS = 64
 
 
 @numba.njit(**PAR_JIT)
@@ -53,11 +54,14 @@ def wrap_axis(x, axis, lo, length):
 
 
 @numba.njit(**PAR_JIT)
-def kick(q, rate, dt):
-    """q += dt rate (the predictor q* = q + dt qdot), q and rate of one shape, flattened."""
+def kick(q, old, rate, dt):
+    """old = q, then q += dt rate (the predictor q* = q + dt qdot; old is the corrector's base), q, old and
+    rate of one shape, flattened."""
     qf = q.reshape(-1)
+    of = old.reshape(-1)
     rf = rate.reshape(-1)
     for i in prange(qf.size):
+        of[i] = qf[i]
         qf[i] += dt * rf[i]
 
 
@@ -79,16 +83,21 @@ def predict_h(h, div_v, half_dt):
         h[i] *= 1.0 + half_dt * div_v[i]
 
 
-@numba.njit(**JIT)
+@numba.njit(**PAR_JIT)
 def timestep(h, vsig, dv, courant, force_factor):
     """min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles, |a| = sqrt(a_x^2 + a_y^2) (spec §8);
-    a criterion whose denominators all vanish gives inf."""
-    dt_c = math.inf
-    dt_f = math.inf
-    for i in range(h.size):
-        if vsig[i] > 0.0:
-            dt_c = min(dt_c, courant * h[i] / vsig[i])
-        accel = math.sqrt(dv[i, 0] * dv[i, 0] + dv[i, 1] * dv[i, 1])
-        if accel > 0.0:
-            dt_f = min(dt_f, force_factor * math.sqrt(h[i] / accel))
-    return min(dt_c, dt_f)
+    a criterion whose denominators all vanish gives inf. TIMESTEP_BLOCKS fixed blocks in parallel, then
+    the least of their minima (a minimum is exact: the same dt on any number of threads)."""
+    n = h.size
+    block_min = np.full(TIMESTEP_BLOCKS, math.inf)
+    for c in prange(TIMESTEP_BLOCKS):
+        dt_c = math.inf
+        dt_f = math.inf
+        for i in range(c * n // TIMESTEP_BLOCKS, (c + 1) * n // TIMESTEP_BLOCKS):
+            if vsig[i] > 0.0:
+                dt_c = min(dt_c, courant * h[i] / vsig[i])
+            accel = math.sqrt(dv[i, 0] * dv[i, 0] + dv[i, 1] * dv[i, 1])
+            if accel > 0.0:
+                dt_f = min(dt_f, force_factor * math.sqrt(h[i] / accel))
+        block_min[c] = min(dt_c, dt_f)
+    return block_min.min()

@@ -11,7 +11,9 @@ plain set of positions and never apply a minimum image.
 The neighbour list has one row per real particle a: nbr[start[a] : start[a] + count[a]] are indices
 into the extended (real + ghost) arrays, chosen with the gather-and-scatter criterion
 r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search smoothing length >= h), so every
-pair sum is symmetric. The rows lie end to end in one flat array, each with room for its own count at
+pair sum is symmetric. A row is found by scan_row, called by the one pass of density.solve_density
+that solves each particle's density from its row as soon as the row is scanned (fill_rows lays the
+rows out and repeats the pass when one outgrows its room). The rows lie end to end in one flat array, each with room for its own count at
 the last build plus a few slots (start[a + 1] - start[a]), not padded to the longest row: in the
 512^2 blast wave the longest row grows to ~2.5x the mean (the particles beside the shock, where h
 jumps and the gather-and-scatter criterion takes the larger h), and padded rows, with the kernel slopes
@@ -178,50 +180,86 @@ def _gap(xa, c, lo, cell, nc):
 
 
 @numba.njit(parallel=True, **JIT)
-def _scan(n_real, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, row_start, buf, counts):
-    """Scan the cells a pair could reach from each real particle; the hits go to its row of buf,
-    buf[row_start[a]:row_start[a + 1]], as many as fit; counts[a] = all hits (a row that did not fit has
-    counts[a] > its room, and the caller lays out the rows again and rescans).
-
-    A cell is visited only if it lies within radius * max(hs_a, largest hs in the cell) of a, so
-    cells may be smaller than the largest interaction radius (compressed regions stay cheap).
-    """
-    # cell order, one row per particle: position and reach radius * hs (radius * max(hs_a, hs_b) is
-    # max(radius * hs_a, radius * hs_b) exactly: rounding is monotonic)
+def _cell_points(x, hs, radius, order):
+    """In cell order, one row per particle: position and reach radius * hs (radius * max(hs_a, hs_b) is
+    max(radius * hs_a, radius * hs_b) exactly: rounding is monotonic)."""
     pts = np.empty((order.size, 3))
     for p in prange(order.size):
         pts[p, 0] = x[order[p], 0]
         pts[p, 1] = x[order[p], 1]
         pts[p, 2] = radius * hs[order[p]]
-    hs_max = hmax.max()
-    for a in prange(n_real):
-        xa = x[a, 0]
-        ya = x[a, 1]
-        hsa = hs[a]
-        rha = radius * hsa
-        ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
-        iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
-        span = int(math.ceil(radius * max(hsa, hs_max) / cell))
-        row = row_start[a]
-        cap = row_start[a + 1] - row
-        c = 0
-        for jx in range(max(ix - span, 0), min(ix + span + 1, ncx)):
-            gx = _gap(xa, jx, lo[0], cell, ncx)
-            for jy in range(max(iy - span, 0), min(iy + span + 1, ncy)):
-                cc = jx * ncy + jy
-                reach = radius * max(hsa, hmax[cc])
-                gy = _gap(ya, jy, lo[1], cell, ncy)
-                if gx * gx + gy * gy >= reach * reach:
-                    continue
-                for p in range(start[cc], start[cc + 1]):
-                    dx = xa - pts[p, 0]
-                    dy = ya - pts[p, 1]
-                    reach = max(rha, pts[p, 2])
-                    if dx * dx + dy * dy < reach * reach and order[p] != a:
-                        if c < cap:
-                            buf[row + c] = order[p]
-                        c += 1
-        counts[a] = c
+    return pts
+
+
+@dataclass
+class Cells:
+    """The cell list of the extended particles: cells of side `cell` from `lo`, ncx x ncy of them (cell
+    jx * ncy + jy); particles order[start[c] : start[c + 1]] in cell c, in index order; hmax[c] their
+    largest search length, hs_max the largest of all; pts their positions and reaches in that order."""
+
+    lo: np.ndarray
+    cell: float
+    ncx: int
+    ncy: int
+    start: np.ndarray
+    order: np.ndarray
+    hmax: np.ndarray
+    hs_max: float
+    pts: np.ndarray
+
+    def arguments(self) -> tuple:
+        """The fields in the order scan_row takes them."""
+        return self.lo, self.cell, self.ncx, self.ncy, self.start, self.order, self.hmax, self.hs_max, self.pts
+
+
+def cell_list(x_ext: np.ndarray, hs_ext: np.ndarray, radius: float) -> Cells:
+    # per column: numpy's axis-0 reduction of an (N, 2) array is ~10x slower than two column reductions
+    lo = np.array([x_ext[:, 0].min(), x_ext[:, 1].min()])
+    span = np.array([x_ext[:, 0].max(), x_ext[:, 1].max()]) - lo
+    cell = radius * max(float(hs_ext.min()), float(hs_ext.max()) / MAX_CELL_SPAN)
+    ncx = max(1, int(span[0] / cell))
+    ncy = max(1, int(span[1] / cell))
+    start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
+    hmax = _cell_hmax(hs_ext, order, start)
+    return Cells(lo, cell, ncx, ncy, start, order, hmax, float(hmax.max()), _cell_points(x_ext, hs_ext, radius, order))
+
+
+@numba.njit(**JIT)
+def scan_row(a, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, hs_max, pts, row, cap, nbr, d2):
+    """The neighbours b of real particle a, |x_a - x_b| < radius * max(hs_a, hs_b), into nbr[row : row + cap]
+    and their squared distances into d2[:cap], in cell order, as many as fit; returns the number of all hits
+    (more than cap: the row did not fit, and the caller lays the rows out again and scans once more).
+
+    Only the cells a pair could reach are scanned: a cell within radius * max(hs_a, largest hs in the cell)
+    of a, so cells may be smaller than the largest interaction radius (compressed regions stay cheap).
+    """
+    xa = x[a, 0]
+    ya = x[a, 1]
+    hsa = hs[a]
+    rha = radius * hsa
+    ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
+    iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
+    span = int(math.ceil(radius * max(hsa, hs_max) / cell))
+    c = 0
+    for jx in range(max(ix - span, 0), min(ix + span + 1, ncx)):
+        gx = _gap(xa, jx, lo[0], cell, ncx)
+        for jy in range(max(iy - span, 0), min(iy + span + 1, ncy)):
+            cc = jx * ncy + jy
+            reach = radius * max(hsa, hmax[cc])
+            gy = _gap(ya, jy, lo[1], cell, ncy)
+            if gx * gx + gy * gy >= reach * reach:
+                continue
+            for p in range(start[cc], start[cc + 1]):
+                dx = xa - pts[p, 0]
+                dy = ya - pts[p, 1]
+                reach = max(rha, pts[p, 2])
+                r2 = dx * dx + dy * dy
+                if r2 < reach * reach and order[p] != a:
+                    if c < cap:
+                        nbr[row + c] = order[p]
+                        d2[c] = r2
+                    c += 1
+    return c
 
 
 @dataclass
@@ -253,23 +291,19 @@ def row_layout(counts: np.ndarray) -> np.ndarray:
     return start
 
 
-def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float,
-                    previous: NeighbourList | None = None) -> NeighbourList:
-    """All b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles.
+def fill_rows(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float, previous: NeighbourList | None,
+              scan) -> NeighbourList:
+    """The rows of all b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles.
 
-    One pass into the rows of `previous` (the last list: its layout and buffer are reused, so a step
-    neither allocates nor page-faults a new list). If a row has outgrown its room, or the rows hold
-    far more room than the counts need, the rows are laid out again from the new counts and the
-    cells rescanned; a first call scans once into empty rows to count.
+    scan(cells, start, count, nbr) is one pass over the particles that calls scan_row into the rows
+    nbr[start[a] : start[a + 1]] and sets count[a] (density.solve_density's pass, which solves each
+    particle's density from its row as soon as it is found). The pass goes into the rows of `previous`
+    (the last list: its layout and buffer are reused, so a step neither allocates nor page-faults a new
+    list). If a row has outgrown its room, or the rows hold far more room than the counts need, the rows
+    are laid out again from the new counts and the pass is repeated; a first call runs once into empty
+    rows to count.
     """
-    # per column: numpy's axis-0 reduction of an (N, 2) array is ~10x slower than two column reductions
-    lo = np.array([x_ext[:, 0].min(), x_ext[:, 1].min()])
-    span = np.array([x_ext[:, 0].max(), x_ext[:, 1].max()]) - lo
-    cell = radius * max(float(hs_ext.min()), float(hs_ext.max()) / MAX_CELL_SPAN)
-    ncx = max(1, int(span[0] / cell))
-    ncy = max(1, int(span[1] / cell))
-    start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
-    hmax = _cell_hmax(hs_ext, order, start)
+    cells = cell_list(x_ext, hs_ext, radius)
     if previous is not None and previous.count.size == n_real:
         row_start, counts, buf = previous.start, previous.count, previous.nbr
     else:
@@ -277,7 +311,7 @@ def find_neighbours(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: 
         counts, buf = np.empty(n_real, dtype=np.int64), np.empty(0, dtype=np.int32)
     previous = None
     while True:
-        _scan(n_real, x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, hmax, row_start, buf, counts)
+        scan(cells, row_start, counts, buf)
         fits = bool((counts <= np.diff(row_start)).all())
         needed = int(row_room(counts).sum())
         if fits and row_start[-1] <= needed + needed // 4:

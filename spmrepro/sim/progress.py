@@ -47,7 +47,7 @@ def compile_notice(physics) -> str | None:
     path = module_path(physics.effects)
     cached = path.exists() and any(path.parent.glob(f"__pycache__/{path.stem}.*.nbi"))
     try:
-        cached = cached and bool(density.solve_density._cache._cache_file._load_index())
+        cached = cached and bool(density._rows_and_density._cache._cache_file._load_index())
     except (AttributeError, OSError):  # numba internals moved: judge by the pair loop alone
         pass
     if cached:
