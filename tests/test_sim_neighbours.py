@@ -1,11 +1,12 @@
 """Cell-list neighbours against brute force, with strongly varying smoothing lengths (spec §9), through the
-pass the engine runs: density.solve_density scans each row and solves its density at once."""
+pass the engine runs: neighbours.fill_rows with density.DensitySolve, which scans each row and solves its density
+at once."""
 import numpy as np
 import pytest
 
 from spmrepro.kernels import get_kernel
-from spmrepro.sim.density import CONVERGED, solve_density
-from spmrepro.sim.neighbours import make_ghosts, row_layout
+from spmrepro.sim.density import CONVERGED, DensitySolve
+from spmrepro.sim.neighbours import fill_rows, make_ghosts, row_layout
 from spmrepro.sim.state import PERIODIC, WALL, Box
 
 KERNEL = get_kernel("truncated-gaussian")
@@ -20,13 +21,20 @@ def brute_force(x, hs, n_real, radius):
     return [set(np.flatnonzero(row)) for row in hits]
 
 
+def solve(x_ext, hs_ext, n, h, variable_h, previous=None):
+    """The engine's pass (Engine._density), unit masses: the list, and h, rho, Omega end to end."""
+    h, rho, omega = h.copy(), np.empty(n), np.empty(n)
+    density = DensitySolve(x_ext, hs_ext, np.ones(x_ext.shape[0]), RADIUS, KERNEL.kid, KERNEL.norm(2), 1.2, 1e-4,
+                           variable_h, h, rho, omega)
+    nl = fill_rows(x_ext, hs_ext, n, RADIUS, previous, density)
+    assert (density.status == CONVERGED).all()
+    return nl, np.concatenate([h, rho, omega])
+
+
 def rows_and_density(x_ext, hs_ext, n, previous=None):
-    """The engine's pass at fixed h = hs (variable_h off), unit masses."""
-    h, rho, omega = hs_ext[:n].copy(), np.empty(n), np.empty(n)
-    nl, status, _ = solve_density(x_ext, hs_ext, np.ones(x_ext.shape[0]), n, RADIUS, KERNEL.kid, KERNEL.norm(2), 1.2,
-                                  1e-4, False, h, rho, omega, previous)
-    assert (status == CONVERGED).all()
-    return nl, rho
+    """At fixed h = hs (variable_h off): the list and rho."""
+    nl, result = solve(x_ext, hs_ext, n, hs_ext[:n], False, previous)
+    return nl, result[n:2 * n]
 
 
 def extended(x, hs, box):
@@ -88,18 +96,10 @@ def test_a_repeated_pass_solves_from_the_initial_guess():
     guess = np.full(n, 1.2 / np.sqrt(n))  # h_fact (m / rho)^(1/2) at the mean density, unit masses
     hs = 2.0 * guess * (1.0 + 0.2 * (x[:, 0] > 0.5))
 
-    def solve(hs, previous):
-        x_ext, hs_ext = extended(x, hs, box)
-        h, rho, omega = guess.copy(), np.empty(n), np.empty(n)
-        nl, status, _ = solve_density(x_ext, hs_ext, np.ones(x_ext.shape[0]), n, RADIUS, KERNEL.kid, KERNEL.norm(2),
-                                      1.2, 1e-4, True, h, rho, omega, previous)
-        assert (status == CONVERGED).all()
-        return nl, np.concatenate([h, rho, omega])
-
-    narrow, _ = solve(hs / 1.1, None)
+    narrow, _ = solve(*extended(x, hs / 1.1, box), n, guess, True)
     grew = (brute_force(*extended(x, hs, box), n, RADIUS), np.diff(narrow.start))
     outgrown = sum(len(row) > room for row, room in zip(*grew))
     assert 0 < outgrown < n  # some rows are solved in the first pass and solved again in the second
-    _, result = solve(hs, narrow)
-    _, expected = solve(hs, None)
+    _, result = solve(*extended(x, hs, box), n, guess, True, narrow)
+    _, expected = solve(*extended(x, hs, box), n, guess, True)
     assert np.array_equal(result, expected)

@@ -7,7 +7,7 @@ kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or
 replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS.
 Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
 
-The neighbour search and the solve are one pass (solve_density): a particle's row is scanned
+The neighbour search and the solve are one pass (DensitySolve, run by neighbours.fill_rows): a particle's row is scanned
 (neighbours.scan_row), its squared distances kept in a scratch row, and its h iterated from them at
 once, while the row and its neighbours' positions are in cache; the distances do not change while h_a
 is iterated. The kernel slopes are not kept: the gradient and force loops take
@@ -23,7 +23,7 @@ import numpy as np
 from numba import prange
 
 from ..kernels import shape_slope_dh, shape_slope_dh_row
-from .neighbours import NeighbourList, fill_rows, scan_row
+from .neighbours import scan_row
 
 JIT = dict(cache=True, error_model="numpy")
 # The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
@@ -33,7 +33,7 @@ PAIR_JIT = dict(JIT, parallel=True, fastmath={"contract", "arcp"})
 # The density solve is IEEE arithmetic (no fastmath; fastmath gains nothing measurable here). numba compiles
 # a prange body twice: alone, which is what runs in the process that compiles, and again inside the caller,
 # which is what the disk cache keeps. With fastmath LLVM fused different multiply-adds in the two copies,
-# so a process that compiled solve_density and one that loaded it from the cache differed at 1e-16
+# so a process that compiled the density solve and one that loaded it from the cache differed at 1e-16
 # (docs/as-built.md "Compiled or cached"); without fastmath both copies round the same.
 DENSITY_JIT = dict(JIT, parallel=True)
 MAX_ITERATIONS = 60
@@ -156,25 +156,27 @@ def _rows_and_density(n_real, x, hs, radius, lo, cell, ncx, ncy, cstart, order, 
     return iterations.max() if n_real > 0 else 0
 
 
-def solve_density(x_ext: np.ndarray, hs_ext: np.ndarray, m_ext: np.ndarray, n_real: int, radius: float, kid: int,
-                  cnorm: float, h_fact: float, tol: float, variable_h: bool, h: np.ndarray, rho: np.ndarray,
-                  omega: np.ndarray, previous: NeighbourList | None = None) -> tuple[NeighbourList, np.ndarray, int]:
-    """The neighbour rows of the real particles (neighbours.fill_rows) and, in the same pass, rho, omega and
-    (if variable_h) h for each of them, in place.
+class DensitySolve:
+    """The pass neighbours.fill_rows runs for the engine: each real particle's row scanned, then its rho,
+    Omega and (if variable_h) h solved from the row at once, in place in h, rho, omega.
 
-    x_ext, hs_ext, m_ext: positions, search lengths and masses of the real and ghost particles; h holds the
-    initial guess on entry (every pass starts from it), and h may not exceed the search length: status
-    NEEDS_WIDER_SEARCH asks the caller to widen it. Returns the list, status (N,) (CONVERGED,
-    NEEDS_WIDER_SEARCH or NOT_CONVERGED) and the largest number of evaluations a particle took.
+    x_ext, hs_ext, m_ext: positions, search lengths and masses of the real and ghost particles. h holds
+    the initial guess (every pass starts from it: fill_rows repeats the pass when rows outgrow their
+    room), and h may not exceed the search length: status NEEDS_WIDER_SEARCH asks the caller to widen it.
+    After the pass: status (N,) CONVERGED, NEEDS_WIDER_SEARCH or NOT_CONVERGED, and iterations, the largest
+    number of evaluations a particle took.
     """
-    h_guess = h.copy()
-    status = np.empty(n_real, dtype=np.int64)
-    iterations = 0
 
-    def scan(cells, start, count, nbr):
-        nonlocal iterations
-        iterations = _rows_and_density(n_real, x_ext, hs_ext, radius, *cells.arguments(), start, count, nbr, m_ext,
-                                       h_guess, kid, cnorm, h_fact, tol, variable_h, h, rho, omega, status)
+    def __init__(self, x_ext, hs_ext, m_ext, radius: float, kid: int, cnorm: float, h_fact: float, tol: float,
+                 variable_h: bool, h: np.ndarray, rho: np.ndarray, omega: np.ndarray):
+        self.x_ext, self.hs_ext, self.m_ext, self.radius = x_ext, hs_ext, m_ext, radius
+        self.kernel = (kid, cnorm, h_fact, tol, variable_h)
+        self.h, self.rho, self.omega = h, rho, omega
+        self.h_guess = h.copy()
+        self.status = np.empty(h.size, dtype=np.int64)
+        self.iterations = 0
 
-    nl = fill_rows(x_ext, hs_ext, n_real, radius, previous, scan)
-    return nl, status, int(iterations)
+    def __call__(self, cells, start, count, nbr) -> None:
+        self.iterations = int(_rows_and_density(
+            self.h.size, self.x_ext, self.hs_ext, self.radius, *cells.arguments(), start, count, nbr, self.m_ext,
+            self.h_guess, *self.kernel, self.h, self.rho, self.omega, self.status))

@@ -20,7 +20,7 @@ from . import guards, leapfrog
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .forces import N_GRAD, STRESS_KINDS, reflect_gradients
 from .guards import GuardError
-from .neighbours import make_ghosts
+from .neighbours import fill_rows, make_ghosts
 from .pairloop import EffectSet, acc_rows, arguments, PACK_ARGS, RATES_ARGS, pair_loop
 from .state import Box, State
 
@@ -136,10 +136,11 @@ class Engine:
             parent = np.concatenate([np.arange(s.n), ghosts.parent])
             x_ext = np.concatenate([s.x, ghosts.x])
             # the last list is handed over (no reference kept here), so a rebuild can free it before allocating
-            nl, status, iterations = _density.solve_density(
-                x_ext, hs[parent], s.m[parent], s.n, self.radius, ph.kernel.kid, self.cnorm, ph.h_fact,
-                ph.density_tolerance, ph.variable_h, s.h, s.rho, s.omega, self._hand_over())
-            self._neighbours = nl
+            hs_ext = hs[parent]
+            solve = _density.DensitySolve(x_ext, hs_ext, s.m[parent], self.radius, ph.kernel.kid, self.cnorm, ph.h_fact,
+                                          ph.density_tolerance, ph.variable_h, s.h, s.rho, s.omega)
+            nl = self._neighbours = fill_rows(x_ext, hs_ext, s.n, self.radius, self._hand_over(), solve)
+            status, iterations = solve.status, solve.iterations
             if not (status == _density.NEEDS_WIDER_SEARCH).any():
                 break
             hs = np.maximum(hs, s.h * ph.search_skin)

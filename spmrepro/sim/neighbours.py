@@ -11,7 +11,7 @@ plain set of positions and never apply a minimum image.
 The neighbour list has one row per real particle a: nbr[start[a] : start[a] + count[a]] are indices
 into the extended (real + ghost) arrays, chosen with the gather-and-scatter criterion
 r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search smoothing length >= h), so every
-pair sum is symmetric. A row is found by scan_row, called by the one pass of density.solve_density
+pair sum is symmetric. A row is found by scan_row, called by the one pass of density.DensitySolve
 that solves each particle's density from its row as soon as the row is scanned (fill_rows lays the
 rows out and repeats the pass when one outgrows its room). The rows lie end to end in one flat array, each with room for its own count at
 the last build plus a few slots (start[a + 1] - start[a]), not padded to the longest row: in the
@@ -296,8 +296,8 @@ def fill_rows(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float,
     """The rows of all b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles.
 
     scan(cells, start, count, nbr) is one pass over the particles that calls scan_row into the rows
-    nbr[start[a] : start[a + 1]] and sets count[a] (density.solve_density's pass, which solves each
-    particle's density from its row as soon as it is found). The pass goes into the rows of `previous`
+    nbr[start[a] : start[a + 1]] and sets count[a] (density.DensitySolve, which solves each particle's
+    density from its row as soon as it is found). The pass goes into the rows of `previous`
     (the last list: its layout and buffer are reused, so a step neither allocates nor page-faults a new
     list). If a row has outgrown its room, or the rows hold far more room than the counts need, the rows
     are laid out again from the new counts and the pass is repeated; a first call runs once into empty
