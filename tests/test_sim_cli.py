@@ -161,3 +161,19 @@ def test_resume_if_unchanged_continues_a_killed_run_and_restarts_a_changed_one(t
     assert changed.exit_code == 0, changed.output
     assert "resuming" not in changed.output
     assert json.loads((part / "summary.json").read_text())["steps"] == 12
+
+
+def test_resume_if_unchanged_does_not_resume_another_engines_checkpoint(tmp_path, monkeypatch):
+    """After an engine change the pipeline reruns its simulate jobs (the engine's source is their input); a
+    finished run's checkpoint sits at its end, so resuming it would hand back the old engine's result. A
+    checkpoint written by other engine source (run.engine_digest) is not resumed: the run starts afresh."""
+    from spmrepro.sim import run
+
+    scene = write_scene(tmp_path, SCENE)
+    out = tmp_path / "run"
+    assert simulate(scene, "-o", out, "--set", "run.max_steps=8").exit_code == 0
+    monkeypatch.setattr(run, "engine_digest", lambda: "another engine")
+    result = simulate(scene, "-o", out, "--resume-if-unchanged")
+    assert result.exit_code == 0, result.output
+    assert "resuming" not in result.output
+    assert json.loads((out / "summary.json").read_text())["steps"] == 12

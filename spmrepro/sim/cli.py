@@ -11,7 +11,7 @@ import click
 
 from .engine import GuardError
 from .guards import xi_warning
-from .run import CHECKPOINT, checkpoint_matches, config_digest, prepare_output, run_scene
+from .run import CHECKPOINT, checkpoint_matches, prepare_output, resume_key, run_scene
 from .scene import apply_overrides, build_scene, read_scene_yaml, settled_spec
 
 GUARD_EXIT = 3
@@ -51,8 +51,8 @@ def _settle_command(scene_file, output, overrides) -> str:
                    "run.t_end continues bit for bit as a run started with that t_end (a run that ended at t_end "
                    "keeps the checkpoint from before its last, shortened, step).")
 @click.option("--resume-if-unchanged", is_flag=True,
-              help="Continue from OUTPUT/checkpoint.npz if the same scene wrote it, else start afresh (the pipeline's "
-                   "rerun of a killed job).")
+              help="Continue from OUTPUT/checkpoint.npz if a run of the same scene, initial state and engine "
+                   "source wrote it, else start afresh (the pipeline's rerun of a killed job).")
 @_threads_option
 @_progress_option
 @_set_option
@@ -75,9 +75,9 @@ def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads
     _set_threads(threads)
     output = output or Path("results") / "sim" / scene.name
     if resume_if_unchanged and not resume:
-        resume = checkpoint_matches(output / CHECKPOINT, config_digest(cfg))
+        resume = checkpoint_matches(output / CHECKPOINT, resume_key(scene))
         if resume:
-            click.echo(f"spmrepro: resuming from {output / CHECKPOINT} (same scene)", err=True)
+            click.echo(f"spmrepro: resuming from {output / CHECKPOINT} (same scene, start and engine)", err=True)
     try:
         summary = run_scene(scene, output, resume=resume, progress=progress)
     except GuardError as err:

@@ -31,8 +31,10 @@ import os
 import time
 import zipfile
 from dataclasses import fields
+from functools import lru_cache
 from pathlib import Path
 
+import numba
 import numpy as np
 import yaml
 
@@ -58,6 +60,31 @@ def config_digest(cfg: dict) -> str:
     return hashlib.sha256(yaml.safe_dump(physics_only, sort_keys=True).encode()).hexdigest()[:16]
 
 
+ENGINE_SOURCE = ("sim/*.py", "kernels.py", "tabulated_exp.py")  # what a run's bits depend on besides its scene
+
+
+@lru_cache(maxsize=1)
+def engine_digest() -> str:
+    """Fingerprint of the engine's source (ENGINE_SOURCE under the package) and of numba's and numpy's versions."""
+    package = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256(f"numba {numba.__version__} numpy {np.__version__}".encode())
+    for path in sorted(p for pattern in ENGINE_SOURCE for p in package.glob(pattern)):
+        h.update(path.relative_to(package).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def resume_key(scene: Scene) -> str:
+    """What --resume-if-unchanged compares: the scene config, its initial state (settled positions come from a
+    file the config only names) and the engine's source. A checkpoint that other code or another start
+    wrote is not resumed: after an engine change the pipeline's rerun computes afresh."""
+    h = hashlib.sha256((config_digest(scene.config) + engine_digest()).encode())
+    for name, array in sorted(scene.state.arrays().items()):
+        h.update(name.encode())
+        h.update(np.ascontiguousarray(array).tobytes())
+    return h.hexdigest()[:16]
+
+
 def _atomic_savez(path: Path, **arrays) -> None:
     with atomic_path(path) as tmp, open(tmp, "wb") as handle:
         np.savez(handle, **arrays)
@@ -67,20 +94,21 @@ def _history_arrays(history: list[dict]) -> dict[str, np.ndarray]:
     return {f"history_{k}": np.array([d[k] for d in history]) for k in history[0]} if history else {}
 
 
-def save_checkpoint(path: Path, engine: Engine, history: list[dict], digest: str) -> None:
-    """State, the rates of the last evaluation (needed to continue bit for bit), history, config digest."""
+def save_checkpoint(path: Path, engine: Engine, history: list[dict], digest: str, key: str) -> None:
+    """State, the rates of the last evaluation (needed to continue bit for bit), history, config digest and
+    the run's resume_key."""
     arrays = {f"state_{k}": a for k, a in engine.state.arrays().items()}
     arrays.update({f"rates_{f.name}": getattr(engine.rates, f.name) for f in fields(Rates)
                    if getattr(engine.rates, f.name) is not None})
-    _atomic_savez(path, **arrays, t=engine.state.t, step=engine.state.step, digest=digest,
+    _atomic_savez(path, **arrays, t=engine.state.t, step=engine.state.step, digest=digest, resume_key=key,
                   **_history_arrays(history))
 
 
-def checkpoint_matches(path: Path, digest: str) -> bool:
-    """Whether `path` is a readable checkpoint written by a scene config with this digest."""
+def checkpoint_matches(path: Path, key: str) -> bool:
+    """Whether `path` is a readable checkpoint of a run with this resume_key (same scene, start and engine)."""
     try:
         with np.load(path) as data:
-            return str(data["digest"]) == digest
+            return str(data["resume_key"]) == key
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         return False
 
@@ -182,6 +210,7 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
     tensile clumping) leaves status.json saying so and the last good checkpoint."""
     output = Path(output)
     digest = config_digest(scene.config)
+    key = resume_key(scene)  # of the initial state: a resumed run keeps its first start's key
     history: list[dict] = []
     rates = None
     if resume:
@@ -193,7 +222,7 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
         (output / name).unlink(missing_ok=True)   # an earlier run's files: the directory describes this run
     _write_status(output, "running", "", scene.state.step, scene.state.t, digest)
     try:
-        summary = _run(scene, output, digest, history, rates, progress)
+        summary = _run(scene, output, digest, key, history, rates, progress)
     except GuardError as err:
         _write_summary(output, _summary(scene, digest, history, "stopped", message=str(err)))
         _write_status(output, "stopped", str(err), scene.state.step, scene.state.t, digest)
@@ -221,7 +250,7 @@ def _write_summary(output: Path, summary: dict) -> None:
         tmp.write_text(json.dumps(summary, indent=2) + "\n")
 
 
-def _run(scene: Scene, output: Path, digest: str, history: list[dict], rates, progress) -> dict:
+def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict], rates, progress) -> dict:
     wall0, cpu0 = time.perf_counter(), time.process_time()
     engine = compiling(scene.physics, lambda: Engine(scene.state, scene.box, scene.physics, rates))
     if not history:
@@ -243,7 +272,7 @@ def _run(scene: Scene, output: Path, digest: str, history: list[dict], rates, pr
         while (end := run.end_reason(s.t, s.step, history[-1]["v_max"], v_reached)) is None:
             clipped = run.t_end - s.t < engine.dt
             if clipped:  # the last step, shortened to land on t_end: keep the state a longer run continues from
-                save_checkpoint(output / CHECKPOINT, engine, history, digest)
+                save_checkpoint(output / CHECKPOINT, engine, history, digest, key)
             engine.step(min(engine.dt, run.t_end - s.t))
             history.append(engine.diagnostics())
             v_reached = v_reached or history[-1]["v_max"] >= threshold
@@ -252,14 +281,14 @@ def _run(scene: Scene, output: Path, digest: str, history: list[dict], rates, pr
             if not clipped:
                 _check_dt(engine, dt0)
             if s.step % run.checkpoint_every == 0 and not clipped:
-                save_checkpoint(output / CHECKPOINT, engine, history, digest)
+                save_checkpoint(output / CHECKPOINT, engine, history, digest, key)
             bar.update(s.t / run.t_end, status)
         bar.finish(f"finished ({end}): {status()}")
     loop = time.perf_counter() - loop0
     guards.check_clumping(s, scene.box, scene.physics.h_fact)
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if not clipped:
-        save_checkpoint(output / CHECKPOINT, engine, history, digest)
+        save_checkpoint(output / CHECKPOINT, engine, history, digest, key)
     r = engine.rates
     B = s.B
     _atomic_savez(output / SNAPSHOT, x=s.x, v=s.v, B=hl_to_gauss(B), rho=s.rho, P=r.P, u=s.u, psi=s.psi, h=s.h,
