@@ -170,7 +170,7 @@ class DensitySolve:
     def __init__(self, x_ext, hs_ext, m_ext, radius: float, kid: int, cnorm: float, h_fact: float, tol: float,
                  variable_h: bool, h: np.ndarray, rho: np.ndarray, omega: np.ndarray):
         self.x_ext, self.hs_ext, self.m_ext, self.radius = x_ext, hs_ext, m_ext, radius
-        self.kernel = (kid, cnorm, h_fact, tol, variable_h)
+        self.solve_args = (kid, cnorm, h_fact, tol, variable_h)  # _rows_and_density's, in its order
         self.h, self.rho, self.omega = h, rho, omega
         self.h_guess = h.copy()
         self.status = np.empty(h.size, dtype=np.int64)
@@ -179,4 +179,4 @@ class DensitySolve:
     def __call__(self, cells, start, count, nbr) -> None:
         self.iterations = int(_rows_and_density(
             self.h.size, self.x_ext, self.hs_ext, self.radius, *cells.arguments(), start, count, nbr, self.m_ext,
-            self.h_guess, *self.kernel, self.h, self.rho, self.omega, self.status))
+            self.h_guess, *self.solve_args, self.h, self.rho, self.omega, self.status))
