@@ -141,8 +141,18 @@ def test_guard_names_step_time_and_particle():
     s = uniform_state(BOX, (8, 8), 1.0, 1.2, u0=1.0)
     eng = Engine(s, BOX, Physics(stress="central", eos=Adiabatic(1.4)))
     s.u[17] = -1.0
-    with pytest.raises(GuardError, match=r"step 1, t = .*: particle 17: internal energy is not positive"):
+    # the step's sound speed of u < 0 is NaN before the guard sees u: numpy's warning is expected
+    with pytest.raises(GuardError, match=r"step 1, t = .*: particle 17: internal energy is not positive"), \
+            np.errstate(invalid="ignore"):
         eng.step()
+
+
+def test_guard_checks_the_initial_state():
+    """A state that is bad from the start is named at step 0, before a time step is taken from it."""
+    s = uniform_state(BOX, (8, 8), 1.0, 1.2)
+    s.v[9, 0] = math.nan
+    with pytest.raises(GuardError, match=r"step 0, t = 0: particle 9: v is not finite"):
+        Engine(s, BOX, Physics(stress="central"))
 
 
 def test_guard_catches_nan():

@@ -74,12 +74,13 @@ def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads
         click.echo(f"spmrepro: warning: {warning}", err=True)
     _set_threads(threads)
     output = output or Path("results") / "sim" / scene.name
+    key = resume_key(scene)
     if resume_if_unchanged and not resume:
-        resume = checkpoint_matches(output / CHECKPOINT, resume_key(scene))
+        resume = checkpoint_matches(output / CHECKPOINT, key)
         if resume:
             click.echo(f"spmrepro: resuming from {output / CHECKPOINT} (same scene, start and engine)", err=True)
     try:
-        summary = run_scene(scene, output, resume=resume, progress=progress)
+        summary = run_scene(scene, output, resume=resume, progress=progress, key=key)
     except GuardError as err:
         click.echo(f"spmrepro: simulation stopped: {err}", err=True)
         sys.exit(GUARD_EXIT)

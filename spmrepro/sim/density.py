@@ -26,10 +26,6 @@ from ..kernels import shape_slope_dh, shape_slope_dh_row
 from .neighbours import scan_row
 
 JIT = dict(cache=True, error_model="numpy")
-# The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
-# at round-off only and the loops run ~8% faster. No nnan/ninf/reassoc: NaNs and infs propagate as
-# IEEE says, so the guards (guards.py) still see them.
-PAIR_JIT = dict(JIT, parallel=True, fastmath={"contract", "arcp"})
 # The density solve is IEEE arithmetic (no fastmath; fastmath gains nothing measurable here). numba compiles
 # a prange body twice: alone, which is what runs in the process that compiles, and again inside the caller,
 # which is what the disk cache keeps. With fastmath LLVM fused different multiply-adds in the two copies,
@@ -41,18 +37,6 @@ NEWTON_ITERATIONS = 10  # then bisection only
 SOLVE_CHUNKS = 256  # blocks of consecutive particles sharing one scratch row (static schedule, any thread count)
 
 CONVERGED, NEEDS_WIDER_SEARCH, NOT_CONVERGED = 0, 1, 2
-
-
-@numba.njit(inline="always")
-def row_distances(a, x, start, count, nbr, r):
-    """r[k] = |x_a - x_b| for the neighbours b = nbr[start[a] + k]; x: any (N, >= 2) array with the
-    positions in columns 0 and 1 (the pair loop's gradients read them from its table)."""
-    row = start[a]
-    for k in range(count[a]):
-        b = nbr[row + k]
-        dx = x[a, 0] - x[b, 0]
-        dy = x[a, 1] - x[b, 1]
-        r[k] = math.sqrt(dx * dx + dy * dy)
 
 
 @numba.njit(inline="always")

@@ -124,6 +124,7 @@ class Engine:
         self._buffers = {}
         box.wrap(state.x)
         self.rates = self.evaluate() if rates is None else rates
+        self.guard()
         self.dt = self.timestep(self.rates)
 
     # -- one right-hand side -------------------------------------------------------------------------

@@ -22,7 +22,7 @@ import math
 
 import numba
 
-from .riemann import acoustic_start, alfven_field_star, iterate_pressure  # noqa: F401 (pair-loop terms)
+from .riemann import alfven_field_star
 
 STRESS_KINDS = ("central", "artificial", "riemann")
 C_SHOCK = 3.0  # [I02] first-order switch (spec §6.3)
@@ -31,6 +31,22 @@ C_SHOCK = 3.0  # [I02] first-order switch (spec §6.3)
 N_GRAD = 8
 
 INLINE = dict(inline="always")
+# The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
+# at round-off only and the loops run ~8% faster. No nnan/ninf/reassoc: NaNs and infs propagate as
+# IEEE says, so the guards (guards.py) still see them.
+PAIR_JIT = dict(cache=True, error_model="numpy", parallel=True, fastmath={"contract", "arcp"})
+
+
+@numba.njit(**INLINE)
+def row_distances(a, x, start, count, nbr, r):
+    """r[k] = |x_a - x_b| for the neighbours b = nbr[start[a] + k]; x: any (N, >= 2) array with the
+    positions in columns 0 and 1 (the pair loop's gradients read them from its table)."""
+    row = start[a]
+    for k in range(count[a]):
+        b = nbr[row + k]
+        dx = x[a, 0] - x[b, 0]
+        dy = x[a, 1] - x[b, 1]
+        r[k] = math.sqrt(dx * dx + dy * dy)
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -86,7 +86,8 @@ def predict_h(h, div_v, half_dt):
 @numba.njit(**PAR_JIT)
 def timestep(h, vsig, dv, courant, force_factor):
     """min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles, |a| = sqrt(a_x^2 + a_y^2) (spec §8);
-    a criterion whose denominators all vanish gives inf. TIMESTEP_BLOCKS fixed blocks in parallel, then
+    a criterion whose denominators all vanish gives inf, and a NaN is passed over (every comparison with
+    it is false; the guards, which run before, name it). TIMESTEP_BLOCKS fixed blocks in parallel, then
     the least of their minima (a minimum is exact: the same dt on any number of threads)."""
     n = h.size
     block_min = np.full(TIMESTEP_BLOCKS, math.inf)

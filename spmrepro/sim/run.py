@@ -38,7 +38,7 @@ import numba
 import numpy as np
 import yaml
 
-from ..config import atomic_path
+from ..config import atomic_path, files_digest
 from ..errors import InputError
 from . import guards
 from .engine import Engine, GuardError, Rates
@@ -67,11 +67,8 @@ ENGINE_SOURCE = ("sim/*.py", "kernels.py", "tabulated_exp.py")  # what a run's b
 def engine_digest() -> str:
     """Fingerprint of the engine's source (ENGINE_SOURCE under the package) and of numba's and numpy's versions."""
     package = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256(f"numba {numba.__version__} numpy {np.__version__}".encode())
-    for path in sorted(p for pattern in ENGINE_SOURCE for p in package.glob(pattern)):
-        h.update(path.relative_to(package).as_posix().encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()[:16]
+    paths = sorted(p for pattern in ENGINE_SOURCE for p in package.glob(pattern))
+    return files_digest(paths, f"numba {numba.__version__} numpy {np.__version__}", package)
 
 
 def resume_key(scene: Scene) -> str:
@@ -204,13 +201,15 @@ def _check_dt(engine: Engine, dt0: float) -> None:
                      f"({s.x[a, 0]:.4g}, {s.x[a, 1]:.4g}), v_signal = {r.vsig[a]:.3g}")
 
 
-def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool | None = None) -> dict:
+def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool | None = None,
+              key: str | None = None) -> dict:
     """Run `scene` to its end (run.t_end, run.stop_when or run.max_steps: summary["end"] says which)
     writing into `output`; returns the summary dict. A GuardError (unphysical state, collapsed time step,
-    tensile clumping) leaves status.json saying so and the last good checkpoint."""
+    tensile clumping) leaves status.json saying so and the last good checkpoint. `key`: the scene's
+    resume_key, if the caller has it already (it hashes the initial state)."""
     output = Path(output)
     digest = config_digest(scene.config)
-    key = resume_key(scene)  # of the initial state: a resumed run keeps its first start's key
+    key = key or resume_key(scene)  # of the initial state: a resumed run keeps its first start's key
     history: list[dict] = []
     rates = None
     if resume:

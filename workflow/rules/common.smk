@@ -17,6 +17,7 @@ import os
 import sys
 from pathlib import Path
 
+import numpy
 import spmrepro.config
 from spmrepro.errors import InputError
 
@@ -40,8 +41,10 @@ os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PAT
 # axis edge by a pixel). Jobs run with every dispatched target switched off, so they compute with the
 # baseline kernels, the same machine code on any CPU of the architecture (docs/as-built.md, "Session 12,
 # changed"; tests/test_pipeline.py::test_jobs_run_numpys_baseline_kernels). A value the user sets is kept.
-from numpy._core._multiarray_umath import __cpu_dispatch__ as _NUMPY_DISPATCHED  # X86_V3 X86_V4 AVX512_ICL AVX512_SPR
-
+# numpy's dispatched targets, from its public build report: those found and not found on this CPU (an empty
+# list is left out), e.g. X86_V3 X86_V4 AVX512_ICL AVX512_SPR on x86-64.
+_NUMPY_SIMD = numpy.show_config(mode="dicts")["SIMD Extensions"]
+_NUMPY_DISPATCHED = _NUMPY_SIMD.get("found", []) + _NUMPY_SIMD.get("not found", [])
 os.environ.setdefault("NPY_DISABLE_CPU_FEATURES", " ".join(_NUMPY_DISPATCHED))
 
 
