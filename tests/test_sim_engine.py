@@ -192,3 +192,41 @@ def test_search_skin_must_exceed_one(skin):
     """With hs = h the density solve's request for a wider search (Engine._density) could never be met."""
     with pytest.raises(InputError, match=rf"^search_skin: must exceed 1, got {skin}$"):
         Physics(search_skin=skin)
+
+
+def kd_tree_separation(state, box, h_fact):
+    """The nearest-neighbour distance over h / h_fact by a k-d tree over the real particles (minimum image
+    across periodic axes, none across walls): an independent measure of what the clumping check asks."""
+    from scipy.spatial import cKDTree
+
+    periodic = np.array([kind == 0 for kind in box.boundary])
+    length = np.asarray(box.length, dtype=float)
+    x = state.x - np.asarray(box.lo, dtype=float)
+    x = np.where(periodic, np.mod(x, length), x + length)   # a wall axis sits inside a box 4x as wide
+    distance, _ = cKDTree(x, boxsize=np.where(periodic, length, 4.0 * length)).query(x, k=2)
+    return distance[:, 1] / (state.h / h_fact)
+
+
+@pytest.mark.parametrize("box, shape", [(BOX, (16, 16)), (Box((0.0, 0.0), (1.0, 0.5), (WALL, 0)), (16, 8)),
+                                        (Box((0.0, 0.0), (1.0, 1.0), (WALL, WALL)), (12, 12)),
+                                        (Box((0.0, 0.0), (1.0, 0.03), (0, 0)), (20, 1))])
+def test_near_pair_separation_from_the_rows_is_the_nearest_neighbour(box, shape):
+    """Engine.near_pair_separation (the clumping check's measure, from the last evaluation's rows) equals
+    the k-d tree's nearest neighbour, with one pair pushed to 0.02 mean spacings: with walls, where a
+    particle 0.01 dx from the wall has its own mirror image 0.02 dx away (not a neighbour), and on a strip
+    one particle wide, where a particle's own periodic image (0.03 away, nearer than the next particle's
+    0.05) is in its row and does not count. Tolerance: the periodic images' positions are x +- L, rounded,
+    so a distance may differ by a few ulp of the box length."""
+    rng = np.random.default_rng(7)
+    s = uniform_state(box, shape, 1.0, 1.2)
+    dx = box.length[0] / shape[0]
+    s.x += 0.1 * min(dx, box.length[1] / shape[1]) * rng.standard_normal(s.x.shape)
+    s.x[1] = s.x[0] + (0.02 * dx, 0.0)
+    if box.boundary[0] == WALL:
+        s.x[5, 0] = box.lo[0] + 0.01 * dx
+    eng = Engine(s, box, Physics(stress="central", h_fact=1.2))
+    q = eng.near_pair_separation()
+    reference = kd_tree_separation(eng.state, box, 1.2)
+    tolerance = 8 * np.finfo(float).eps * max(box.length) / (s.h / 1.2)
+    assert np.all(np.abs(q - reference) <= tolerance)
+    assert np.argmin(q) in (0, 1) and q.min() < 0.1

@@ -120,6 +120,7 @@ class Engine:
         self._rates_args = arguments(RATES_ARGS, self.effects)
         self._acc = np.empty((0, self._loop.N_ACC))  # the half-pair accumulator, reused while N holds
         self._neighbours = None
+        self._ghosts = None  # of the last evaluation: its rows' extended indices refer to them
         self._old = None  # v, b, u, psi at the start of a step (the corrector's base), reused
         self._buffers = {}
         box.wrap(state.x)
@@ -150,6 +151,7 @@ class Engine:
             a = int(bad[0])
             raise GuardError(f"step {s.step}, t = {s.t:.6g}: particle {a}: density/smoothing-length iteration "
                              f"did not converge (h = {s.h[a]:.6g})")
+        self._ghosts = ghosts
         return ghosts, x_ext, nl, int(iterations)
 
     def _hand_over(self):
@@ -169,8 +171,7 @@ class Engine:
                       alpha_v=ph.alpha[0], alpha_b=ph.alpha[1], alpha_u=ph.alpha[2])
         if fx.magnetic:
             arrays["B"] = s.B
-            # |B|^2 by columns: numpy's sum over a length-2 row axis is ~10x slower than the two products
-            B2 = arrays["B"][:, 0] * arrays["B"][:, 0] + arrays["B"][:, 1] * arrays["B"][:, 1]
+            B2 = squared_norm(arrays["B"])
             arrays["cf"] = np.sqrt(cs2 + B2 / s.rho)
             del B2
         else:
@@ -256,35 +257,56 @@ class Engine:
         guards.check(self.state, self.physics.eos.adiabatic)
 
     # -- diagnostics (spec §11.7) ---------------------------------------------------------------------
-    def div_B_error(self) -> np.ndarray:
-        """h |div B| / |B| per particle (spec §11.7); zero where B = 0 and for a run without a field."""
+    def near_pair_separation(self) -> np.ndarray:
+        """Per particle: the distance to its nearest neighbour over the local mean spacing h / h_fact
+        (guards.check_clumping), from the last evaluation's neighbour rows and pair table, i.e. at the
+        positions the state holds after a step (a step changes no position after its evaluation).
+        Exact wherever it is below the kernel's support in mean spacings (~3 h_fact), which is all the
+        clumping check asks; inf for a particle with no neighbour."""
+        if self._neighbours is None:
+            raise RuntimeError("near_pair_separation: the engine has not evaluated the state (no neighbour rows)")
+        s, nl, ghosts = self.state, self._neighbours, self._ghosts
+        distance = guards.nearest_in_rows(self._buffers["tab"], nl.start, nl.count, nl.nbr, s.n, ghosts.parent)
+        return distance / (s.h / self.physics.h_fact)
+
+    def div_B_error(self, B2: np.ndarray | None = None) -> np.ndarray:
+        """h |div B| / |B| per particle (spec §11.7); zero where B = 0 and for a run without a field.
+        `B2`: |B|^2 per particle, if the caller has it."""
         s, r = self.state, self.rates
         if r.div_B is None:
             return np.zeros(s.n)
-        B = s.B
-        B2 = (B * B).sum(axis=1)
+        B2 = squared_norm(s.B) if B2 is None else B2
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(B2 > 0, s.h * np.abs(r.div_B) / np.sqrt(B2), 0.0)
 
     def diagnostics(self) -> dict[str, float]:
+        """The history's row for this step: energies, momentum, mass, max|v|, the div B error (spec §11.7).
+        Run every step, so its reductions avoid numpy's slow paths over the length-2 axis of an (N, 2) array,
+        with the same bits: the squares' sums by columns, the momentum's row-after-row sum as a cumsum."""
         s, r = self.state, self.rates
-        B = s.B
-        B2 = (B * B).sum(axis=1)
-        e_kin = 0.5 * float((s.m * (s.v * s.v).sum(axis=1)).sum())
+        B2 = squared_norm(s.B)
+        v2 = squared_norm(s.v)
+        e_kin = 0.5 * float((s.m * v2).sum())
         e_mag = 0.5 * float((s.m * B2 / s.rho).sum())
         e_th = float((s.m * s.u).sum()) if self.physics.eos.adiabatic else 0.0
         e_psi = 0.0
         if self.physics.cleaning is not None and r.c_h > 0:
             e_psi = 0.5 * float((s.m * s.psi ** 2 / (s.rho * r.c_h ** 2)).sum())
-        div_err = self.div_B_error()
-        p = (s.m[:, None] * s.v).sum(axis=0)
+        div_err = self.div_B_error(B2)
+        p = [float(np.cumsum(s.m * s.v[:, i])[-1]) for i in (0, 1)]
         return {
             "t": s.t, "step": s.step, "dt": self.dt,
-            "momentum_x": float(p[0]), "momentum_y": float(p[1]),
+            "momentum_x": p[0], "momentum_y": p[1],
             "mass": float(s.m.sum()),
             "e_kin": e_kin, "e_mag": e_mag, "e_th": e_th, "e_psi": e_psi,
             "e_total": e_kin + e_mag + e_th + e_psi,
-            "v_max": float(np.sqrt((s.v * s.v).sum(axis=1)).max()),
+            "v_max": float(np.sqrt(v2).max()),
             "div_B_mean": float(div_err.mean()), "div_B_max": float(div_err.max()),
             "neighbours": r.neighbours, "density_iterations": r.density_iterations,
         }
+
+
+def squared_norm(a: np.ndarray) -> np.ndarray:
+    """|a_i|^2 for an (N, 2) array, by columns: numpy's sum over the length-2 row axis gives the same bits
+    ~10x slower."""
+    return a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1]

@@ -110,25 +110,29 @@ CLUMP_SEPARATION = 0.1   # a near pair: closer than this fraction of the local m
 CLUMP_FRACTION = 0.01    # stop once this fraction of the particles is in near pairs
 
 
-def near_pair_separation(state, box, h_fact: float) -> np.ndarray:
-    """Per particle: the distance to its nearest neighbour over the local mean spacing h / h_fact ~ sqrt(m/rho)
-    (minimum image across periodic axes). 1 on a square lattice; ~1/sqrt(C) where a shock compresses by C
-    along one axis; -> 0 where particles pair up."""
-    from scipy.spatial import cKDTree
+@numba.njit(parallel=True, **JIT)
+def nearest_in_rows(x, start, count, nbr, n_real, parent):
+    """Per real particle a: the distance to the nearest other particle in its neighbour row
+    nbr[start[a] : start[a] + count[a]] (extended indices; x: any (N_ext, >= 2) array with the positions in
+    columns 0 and 1; parent: the real particle each ghost images). A ghost counts as its parent, except a's
+    own images. A wall mirror of b is never nearer to a than b itself (the normal distances add), so the
+    minimum is the nearest real particle, or periodic image, as a k-d tree with minimum images finds it.
+    inf for a row with no other particle."""
+    out = np.empty(n_real)
+    for a in prange(n_real):
+        d2 = math.inf
+        for k in range(start[a], start[a] + count[a]):
+            b = nbr[k]
+            if b >= n_real and parent[b - n_real] == a:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            d2 = min(d2, dx * dx + dy * dy)
+        out[a] = math.sqrt(d2)
+    return out
 
-    from .state import PERIODIC
 
-    length = np.asarray(box.length, dtype=float)
-    periodic = np.array([kind == PERIODIC for kind in box.boundary])
-    x = np.asarray(state.x, dtype=float) - np.asarray(box.lo, dtype=float)
-    x = np.where(periodic, np.mod(x, length), x)
-    size = np.where(periodic, length, 4.0 * length)  # a wall axis: a box so wide that nothing wraps around
-    x = np.where(periodic, x, x + length)
-    distance, _ = cKDTree(x, boxsize=size).query(x, k=2)
-    return distance[:, 1] / (state.h / h_fact)
-
-
-def check_clumping(state, box, h_fact: float) -> None:
+def check_clumping(state, separation: np.ndarray) -> None:
     """Stop on the tensile (pairing) instability: raise GuardError once more than CLUMP_FRACTION of the
     particles sit closer than CLUMP_SEPARATION mean spacings to a neighbour.
 
@@ -138,10 +142,14 @@ def check_clumping(state, box, h_fact: float) -> None:
     the 1st percentile stays >= 0.33 in the 64^2 blast wave at xi = 1 and 1/2). Below xi_min the
     magnetic tension term is attractive at the kernel scale and particles pair up, the separation
     falling to ~0.01 (xi = 0.3, beta = 0.1 isolated pulse: the 1st percentile goes 0.56 -> 0.06 in 10 steps).
+
+    `separation`: per particle, the distance to its nearest neighbour over the local mean spacing
+    h / h_fact ~ sqrt(m / rho) (Engine.near_pair_separation): 1 on a square lattice, ~1/sqrt(C) where a shock
+    compresses by C along one axis, -> 0 where particles pair up.
     """
     if state.n < 2:
         return
-    q = near_pair_separation(state, box, h_fact)
+    q = separation
     near = q < CLUMP_SEPARATION
     if near.mean() > CLUMP_FRACTION:
         a = int(np.argmin(q))

@@ -255,6 +255,7 @@ def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict],
     if not history:
         history.append(engine.diagnostics())
     s, run = engine.state, scene.run
+    first_step = s.step
     dt0 = history[0]["dt"]
     threshold = math.inf if run.v_max_below is None else run.v_max_below
     v_reached = any(d["v_max"] >= threshold for d in history)
@@ -276,7 +277,7 @@ def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict],
             history.append(engine.diagnostics())
             v_reached = v_reached or history[-1]["v_max"] >= threshold
             if s.step % CLUMP_EVERY == 0:
-                guards.check_clumping(s, scene.box, scene.physics.h_fact)
+                guards.check_clumping(s, engine.near_pair_separation())
             if not clipped:
                 _check_dt(engine, dt0)
             if s.step % run.checkpoint_every == 0 and not clipped:
@@ -284,7 +285,8 @@ def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict],
             bar.update(s.t / run.t_end, status)
         bar.finish(f"finished ({end}): {status()}")
     loop = time.perf_counter() - loop0
-    guards.check_clumping(s, scene.box, scene.physics.h_fact)
+    if rates is None or s.step > first_step:  # a resumed run that took no step resumed a checked final state
+        guards.check_clumping(s, engine.near_pair_separation())
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if not clipped:
         save_checkpoint(output / CHECKPOINT, engine, history, digest, key)
