@@ -26,6 +26,8 @@ import sys
 import time
 from pathlib import Path
 
+from against import positive
+
 HERE = Path(__file__).resolve().parent
 SCENE = HERE / "scenes" / "gspm-blast.yaml"
 WARM = 5
@@ -40,14 +42,19 @@ def seconds(call) -> float:
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--root", type=Path, default=HERE.parent, help="the checkout whose spmrepro runs")
-    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    parser.add_argument("--repeats", type=int, default=11)
-    parser.add_argument("--n", type=int, default=256)
+    parser.add_argument("--threads", type=positive, nargs="+", default=[1, 2])
+    parser.add_argument("--repeats", type=positive, default=11)
+    parser.add_argument("--n", type=positive, default=256)
     parser.add_argument("--output", type=Path, default=None, help="also write the results here (JSON)")
     args = parser.parse_args(argv)
+    if not (args.root / "spmrepro" / "sim" / "engine.py").is_file():
+        parser.error(f"--root: {args.root} holds no spmrepro checkout (no spmrepro/sim/engine.py)")
     sys.path.insert(0, str(args.root.resolve()))
     import numba
     import yaml
+
+    if max(args.threads) > numba.config.NUMBA_NUM_THREADS:
+        parser.error(f"--threads: at most {numba.config.NUMBA_NUM_THREADS} on this machine, got {max(args.threads)}")
 
     from spmrepro.sim import guards
     from spmrepro.sim.engine import Engine

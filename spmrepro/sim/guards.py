@@ -149,10 +149,9 @@ def check_clumping(state, separation: np.ndarray) -> None:
     """
     if state.n < 2:
         return
-    q = separation
-    near = q < CLUMP_SEPARATION
+    near = separation < CLUMP_SEPARATION
     if near.mean() > CLUMP_FRACTION:
-        a = int(np.argmin(q))
+        a = int(np.argmin(separation))
         close = state.x[near]
         raise GuardError(
             f"step {state.step}, t = {state.t:.6g}: tensile instability: {int(near.sum())} of {state.n} particles "

@@ -285,7 +285,9 @@ def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict],
             bar.update(s.t / run.t_end, status)
         bar.finish(f"finished ({end}): {status()}")
     loop = time.perf_counter() - loop0
-    if rates is None or s.step > first_step:  # a resumed run that took no step resumed a checked final state
+    # An engine started from a checkpoint's rates has no neighbour rows until its first step; a resumed run
+    # that took no step resumed a final state, checked before its checkpoint was written.
+    if rates is None or s.step > first_step:
         guards.check_clumping(s, engine.near_pair_separation())
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if not clipped:
