@@ -1,15 +1,16 @@
-"""Same-run speed of this tree's engine against another revision's (issue 9 item 7 on a shared machine).
+"""Same-run speed of this tree's engine against another revision's, for a shared machine.
 
-The machine's speed swings by up to 2x between hours (and sessions), so an absolute rate says little on
+The machine's speed swings by up to 2x between hours, so an absolute rate says little on
 its own. This runs the full GSPM step at 256^2 in alternating rounds: REV (a git worktree in a temporary
 directory, with its own numba cache) and this tree, each round in a fresh process per tree, the median of
 REPEATS runs per thread count, and prints each round's rates and their ratio.
 
 Each tree is driven through its own bench/engine.py `throughput`, i.e. the benchmark as it stood in that
-tree. The default REV, 093c76f, is the engine issue 9 was filed against ("today 3.25e5 / 5.31e5"); its
-benchmark scene, config/scenes/periodic-box.yaml there, is the set-up of bench/scenes/gspm-blast.yaml here
-(TP12 blast, adiabatic, B_HL = 10, riemann, second order, cleaning, xi = 1, variable h, h = 1.2 dx). The
-issue's targets, 4.5e5 on one thread and 8e5 on two, are then ratios 1.384 and 1.507 to that engine.
+tree. The default REV, 093c76f, is the baseline engine the speed targets are set against; its benchmark
+scene, config/scenes/periodic-box.yaml there, is the set-up of bench/scenes/gspm-blast.yaml here (TP12
+blast, adiabatic, B_HL = 10, riemann, second order, cleaning, xi = 1, variable h, h = 1.2 dx). The
+targets, 4.5e5 updates/s on one thread and 8e5 on two, are ratios 1.384 and 1.507 to the rates that
+REV's bench/results/engine.json holds (printed at the end of a run).
 
 Usage: python bench/against.py [--rev 093c76f] [--rounds 3] [--repeats 3] [--n 256]
 Writes bench/results/against.json.
@@ -27,8 +28,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results" / "against.json"
-FILED = "093c76f"  # the engine issue 9 was filed against
-TARGET = {"1": 4.5e5, "2": 8e5}  # issue 9 item 7, updates/s of the full GSPM step at 256^2
+BASELINE = "093c76f"  # the engine the targets are set against
+TARGET = {"1": 4.5e5, "2": 8e5}  # updates/s of the full GSPM step at 256^2
 
 CHILD = """
 import inspect, json, os, sys
@@ -71,7 +72,7 @@ def positive(text: str) -> int:
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rev", default=FILED)
+    parser.add_argument("--rev", default=BASELINE)
     parser.add_argument("--rounds", type=positive, default=3)
     parser.add_argument("--repeats", type=positive, default=3)
     parser.add_argument("--n", type=positive, default=256)
@@ -107,7 +108,7 @@ def main(argv=None):
     for t in ("1", "2"):
         line = f"{t} thread(s): median ratio {summary[t]:.3f}"
         if t in stored and args.n == 256:
-            line += (f"; issue 9's target {TARGET[t]:.2e} is {TARGET[t] / stored[t]:.3f} x the {stored[t]:.3e} "
+            line += (f"; the target {TARGET[t]:.2e} is {TARGET[t] / stored[t]:.3f} x the {stored[t]:.3e} "
                      f"that {args.rev}'s bench/results/engine.json holds")
         print(line)
     args.output.write_text(json.dumps({"rev": args.rev, "n": args.n, "repeats": args.repeats, "rounds": rounds,

@@ -1,4 +1,4 @@
-"""Engine throughput: particle-updates per second of a full step, per benchmark scene (issue 4, issue 9).
+"""Engine throughput: particle-updates per second of a full step, per benchmark scene.
 
 Scenes (bench/scenes/, fixed; not development scenes):
   gspm-blast     the full GSPM step: TP12 blast in a periodic box, adiabatic gamma = 1.4, B_HL = 10,

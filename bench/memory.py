@@ -1,4 +1,4 @@
-"""Peak memory of the engine per particle (issue 9 item 5), for a benchmark scene.
+"""Peak memory of the engine per particle, for a benchmark scene.
 
 In a fresh process: import, run a 16^2 engine step (loads the compiled code), read the resident set
 (VmRSS: the interpreter's and numba's baseline); then build the scene at N = n^2, take STEPS steps and

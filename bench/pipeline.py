@@ -6,7 +6,7 @@ reports, per figure, when its PNG was written (seconds after the start: what a u
 full rebuild) and the wall seconds of the jobs it needs (its linear scans or its settle/simulate/analyse
 jobs, and the figure job; a scan two figures share counts for both). Per rule: jobs, summed wall
 seconds, largest peak memory. Numbers are this machine's; the load average before and after is printed.
-Targets (issue 8): all twelve figures in <= 30 min on 2 cores; the quick config (CI) in <= 10 min with cold caches.
+Targets: all twelve figures in <= 30 min on 2 cores; the quick config (CI) in <= 10 min with cold caches.
 
     .venv/bin/python bench/pipeline.py [--quick] [--cold] [--repeat N] [--keep DIR]
 

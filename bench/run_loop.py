@@ -9,9 +9,9 @@ each in turn, and prints their medians and the extras' share of a step:
 Timing the parts on one state resolves what the difference of two end-to-end rates cannot on a machine
 whose speed swings by 10-20 % from one minute to the next.
 
---root runs another checkout's spmrepro (e.g. a `git archive` of an older commit) with this script, for a
-before/after comparison; a checkout from before session 14 has the clumping check's old signature
-check_clumping(state, box, h_fact), which is called instead.
+--root runs another checkout's spmrepro (e.g. a `git archive` of an older commit) with this script, to
+compare two revisions; where that checkout's clumping check has the signature
+check_clumping(state, box, h_fact), that one is called.
 
 Usage: python bench/run_loop.py [--root DIR] [--threads 1 2] [--repeats 11] [--n 256] [--output FILE]
 """

@@ -74,22 +74,21 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
   colliding_flows:        # Fig 9: v_x = +-3.75, settled particles, riemann + cleaning, t = 0.2
     scene: config/scenes/colliding-flows.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
-    # mean spacing 0.0125 (the scene file's spec CHOICE 0.005 costs ~25x: docs/as-built.md)
+    # mean spacing 0.0125 (the scene file's 0.005 takes 6.25x the particles and 2.5x the steps; physics §12)
     set: {particles.settled.count: [560, 10]}
   hydrostatic:            # Fig 10: g_x = -2 tanh x, walls, drag, until max|v| < 1e-3
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
     # at most t = 20: the drag (per step) makes the relaxation diffusive, e-folding in t ~ 6 at beta = 0.01
     # (bulk residual of xi = 1/2 at beta = 0.01: 1.4 % at t = 20, max|v| still 3.4e-3); only xi = 1, beta = 0.1
-    # reaches max|v| < 1e-3 before (t = 17.2) (summary.json says which end a run reached; docs/as-built.md).
-    # Mean spacing 0.04 (the scene file's spec CHOICE 0.02, 5000 particles, costs ~8x: 4x the particles,
-    # 2x the steps)
+    # reaches max|v| < 1e-3 before (t = 17.2) (each run's summary.json says which end it reached; physics §12).
+    # Mean spacing 0.04 (the scene file's 0.02, 5000 particles, costs ~8x: 4x the particles, 2x the steps)
     set: {run.t_end: 20.0, particles.settled.count: [100, 12]}
   blast_wave:             # Fig 11: adiabatic, t = 0.03, the paper's 512^2 (the scene file's lattice)
     scene: config/scenes/blast-wave.yaml
     sweep: {xi: [1.0, 0.5]}
     threads: 2
-accuracy_cost:            # the accuracy-cost atlas (issue 11): `snakemake --cores 2 accuracy_cost`, not part of `all`
+accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accuracy_cost`, not part of `all`
   readme: README.md       # the report rewrites the README's accuracy-cost section (between its markers)
   linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
     kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]

@@ -1,6 +1,6 @@
 # Benchmark scene (bench/engine.py, bench/memory.py): the full GSPM step. Not a development scene:
 # changing it changes what the benchmark numbers mean, so keep it fixed.
-# TP12 blast set-up (spec §11.4) in a periodic box: adiabatic gamma = 1.4, B_HL = 10 along x (35.449 G =
+# TP12 blast set-up (physics §11.4) in a periodic box: adiabatic gamma = 1.4, B_HL = 10 along x (35.449 G =
 # 10 sqrt(4 pi), beta_out = 0.02), P = 100 inside r < 0.125; riemann stress, second order, cleaning, xi = 1,
 # variable h, truncated Gaussian with h = 1.2 dx (~44 neighbours). bench/engine.py sets the lattice.
 name: bench-gspm-blast

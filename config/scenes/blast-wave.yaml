@@ -1,4 +1,4 @@
-# Fig 11, MHD blast wave ([I15] §6.1, spec §11.4, TP12 set-up): 512 x 512 square lattice in the periodic
+# Fig 11, MHD blast wave ([I15] §6.1, physics §11.4, TP12 set-up): 512 x 512 square lattice in the periodic
 # [-0.5, 0.5]^2, rho = 1, adiabatic gamma = 1.4, P = 100 inside r < 0.125 and 1 outside,
 # B = (10, 0) HL: beta = 0.02 at P = 1 gives B_x = sqrt(8 pi / 0.02) = 35.449 G. riemann + cleaning, t = 0.03.
 # xi = 1/2: --set physics.xi=0.5.

@@ -1,6 +1,6 @@
-# Fig 10, hydrostatic equilibrium ([I15] §5.3, spec §11.3): uniform static gas at rho0 = tanh(2)/2 (the
+# Fig 10, hydrostatic equilibrium ([I15] §5.3, physics §11.3): uniform static gas at rho0 = tanh(2)/2 (the
 # mass of rho_eq = sech^2 x between the walls), g_x = -2 tanh x, walls at x = +-2, periodic y, drag
-# v <- (1 - 0.005) v per step, settled random particles at mean spacing 0.02 (spec CHOICE), stop when
+# v <- (1 - 0.005) v per step, settled random particles at mean spacing 0.02 (our choice, physics §10), stop when
 # max|v| < 1e-3 once the gas has moved (t_end is only a cap). beta refers to the central P = 1.
 # beta = 0.01 and xi = 1/2: --set initial.magnetic_field.beta=0.01 --set physics.xi=0.5.
 name: hydrostatic

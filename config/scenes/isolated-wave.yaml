@@ -1,11 +1,11 @@
-# Fig 8, isolated wave ([I15] §5.1, spec §11.1): dv_x = 0.01 exp(-(x / 3h)^2), h = h_fact dx, on a square
-# lattice dx = 0.01 (spec CHOICE). The solution does not depend on y, so a periodic strip of 16 rows stands
-# in for the full height. beta = 0.1 at P = 1. x: -4 < x < 4 instead of the spec's [-2, 2]: for xi = 1 the
+# Fig 8, isolated wave ([I15] §5.1, physics §11.1): dv_x = 0.01 exp(-(x / 3h)^2), h = h_fact dx, on a square
+# lattice dx = 0.01 (our choice). The solution does not depend on y, so a periodic strip of 16 rows stands
+# in for the full height. beta = 0.1 at P = 1. x: -4 < x < 4 rather than [-2, 2]: for xi = 1 the
 # wave train ahead of each pulse still has 10 % of the pulse's height at x = +-2 by t = 0.6, so in [-2, 2] the
-# two trains meet across the periodic seam; in [-4, 4] nothing above 3e-5 reaches |x| = 2 (docs/as-built.md).
+# two trains meet across the periodic seam; in [-4, 4] nothing above 3e-5 reaches |x| = 2 (physics §12).
 # Other kernels and xi: --set kernel=cubic --set physics.xi=0.5.
-# Constant h = 1.2 dx, as in the linear analysis and in [CW03]'s pulse test (spec §11.1): with variable h the
-# grad-h scheme itself sends a precursor ahead of this 3.6 dx wide pulse even without a field (docs/as-built.md).
+# Constant h = 1.2 dx, as in the linear analysis and in [CW03]'s pulse test (physics §11.1): with variable h the
+# grad-h scheme itself sends a precursor ahead of this 3.6 dx wide pulse even without a field (physics §12).
 name: isolated-wave
 kernel: truncated-gaussian
 h_fact: 1.2

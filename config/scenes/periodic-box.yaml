@@ -1,4 +1,4 @@
-# A periodic MHD box: the TP12 blast wave set-up (spec §11.4) at development resolution.
+# A periodic MHD box: the TP12 blast wave set-up (physics §11.4) at development resolution.
 # B in Gaussian units: 35.449 = 10 sqrt(4 pi), i.e. B_HL = 10, beta_out = 0.02.
 name: periodic-box
 kernel: truncated-gaussian
