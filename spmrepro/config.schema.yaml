@@ -36,7 +36,7 @@ properties:
         $ref: "#/$defs/experiment"
   accuracy_cost:
     description: >
-      The accuracy-cost atlas (issue 11; workflow/rules/atlas.smk, spmrepro/atlas/): the linear phase errors of
+      The accuracy-cost atlas (workflow/rules/atlas.smk, spmrepro/atlas/): the linear phase errors of
       every (kernel, h, xi, beta), the engine's measured cost per (kernel, h, stress), the fixed-width pulse
       runs at several resolutions, and the generated table, figure and README section.
     type: object

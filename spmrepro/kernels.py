@@ -188,8 +188,8 @@ def shape_slope_dh(kid, s, dim):
 # loop, and numba runs its untyped pipeline on an inline="always" callee again at every call site and
 # for every callee that one inlines in turn. So they are written flat: one loop per kernel family, the
 # Gaussians' (cut a loop-invariant select) vectorised, the compact kernels' through shape and shape_d1.
-# Nesting shape_slope_dh in a kernel-id-specialised loop per Gaussian cost ~14 s of compile per call site
-# (the central hydro set: 36 s with two sites, 8.4 s flat; docs/as-built.md "Not keeping the kernel slopes").
+# Nesting shape_slope_dh in a kernel-id-specialised loop per Gaussian multiplies the compile time at every
+# call site (bench/engine.py measures each benchmark effect set's compile time).
 
 
 @numba.njit(cache=True, inline="always")

@@ -1,4 +1,4 @@
-"""The accuracy-cost atlas (issue 11): what each gain in accuracy costs in time.
+"""The accuracy-cost atlas: what each gain in accuracy costs in time.
 
 Modules, one concept each:
   linear    phase-velocity errors of the linear analysis (eq 19) per kernel, h, xi, beta

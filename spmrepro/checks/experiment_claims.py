@@ -3,10 +3,10 @@ spmrepro.checks.claims (`row`: the `ours` text is formatted from `values`, so ev
 
 Every number comes from the figure-data files of `spmrepro analyse` (their `measures`), never recomputed.
 The paper gives figures only, so each statement's words are translated into a test once, before looking
-at our numbers (the dictionary of claims.py, plus spec §12.9-12.12 for the experiments):
-  pulse "agrees quite well": peak within 0.01 of x = c t, height within 5 % (spec §12.9), relative L1 <= 10 %;
+at our numbers (the dictionary of claims.py, plus the test problems of physics §11.1-11.4):
+  pulse "agrees quite well": peak within 0.01 of x = c t, height within 5 % (physics §11.1), relative L1 <= 10 %;
   pulse "breaks into smaller waves that propagate at supersonic velocities": a disturbance above 5 % of the
-  pulse height reaches beyond x = c t + 3 w (spec §12.9);
+  pulse height reaches beyond x = c t + 3 w (physics §11.1);
   shocks "agree" / "reproduce ... within an error of 2 %": |plateau/rho_2 - 1| <= 2 % (the paper's own number);
   "waves propagate upstream": the outermost 5 % density disturbance moves, relative to the inflowing gas,
   faster than the shock (u + V) by more than 4 upstream smoothing lengths over the run;
@@ -96,7 +96,7 @@ def isolated_wave_claims(scan):
                     "xi = 1: with all kernels the isolated wave breaks into smaller waves that propagate at "
                     "supersonic velocities" + form, "a wave train ahead of x = c t",
                     "the {level:g} % disturbance runs ahead of the exact pulse's by " + ", ".join(parts), values,
-                    f"beyond x = c t + {PRECURSOR_WIDTHS:g} w (spec §12.9) for every kernel", ok))
+                    f"beyond x = c t + {PRECURSOR_WIDTHS:g} w (physics §11.1) for every kernel", ok))
     i6, _ = _find(scan, xi=1.0, kernel="quintic")
     it, _ = _find(scan, xi=1.0, kernel="truncated-gaussian")
     if i6 is not None and it is not None:
@@ -229,7 +229,7 @@ def blast_wave_claims(scan):
                        key(tag, "max"): r["div_B_max"]})
         parts.append(f"xi = {{{tag}:g}}: mirror asymmetry {{{key(tag, 'asym')}:.1e}}, h|div B|/|B| mean "
                      f"{{{key(tag, 'mean')}:.1e}}, max {{{key(tag, 'max')}:.1e}}")
-    rows.append(row("blast-symmetry-divb", "6.1 / spec §12.12",
+    rows.append(row("blast-symmetry-divb", "6.1 / Fig 11",
                     "The blast keeps its mirror symmetry and cleaning keeps h|div B|/|B| small" + form,
                     "symmetric to noise; mean h|div B|/|B| ~ 1e-2 or below (TP12)", "; ".join(parts), values,
                     f"asymmetry <= {ASYMMETRY_TOL:g} of max rho; mean h|div B|/|B| <= {DIVB_TOL:g}",

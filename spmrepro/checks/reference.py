@@ -7,7 +7,7 @@ value with the parameters that produce it and a tolerance.
 `check` recomputes every value straight from the solver (no data files needed) and lists each miss.
 Values are omega^2 (finite even where a mode is unstable) or derived speeds/thresholds.
 
-What is checked, and how closely, comes from the code and the config, not from the file (issue 10, item 9):
+What is checked, and how closely, comes from the code and the config, not from the file:
 `expected_entries(config)` runs the same pickers on the axes the config's jobs imply, so every id and its
 parameters are known before the file is read; TOLERANCES holds each kind's tolerance. `validate` refuses
 (InputError, naming the file and the entry) a file that lacks an expected entry, holds one the config does

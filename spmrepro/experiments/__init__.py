@@ -3,10 +3,10 @@
 One module per experiment; each turns the snapshots of its runs into one figure-data file
 (`reduce(snapshots) -> (spec, arrays, measures)`) that the figure and the claims table read:
 
-  isolated_wave     §5.1, Fig 8:  pulse against the d'Alembert split (spec §11.1)
-  colliding_flows   §5.2, Fig 9:  per-particle density against the isothermal two-shock solution (§11.2)
-  hydrostatic       §5.3, Fig 10: density against rho_c sech^2 x and the residual (§11.3)
-  blast_wave        §6.1, Fig 11: SPH-interpolated density map, symmetry, div B, particle disorder (§11.4)
+  isolated_wave     §5.1, Fig 8:  pulse against the d'Alembert split (physics §11.1)
+  colliding_flows   §5.2, Fig 9:  per-particle density against the isothermal two-shock solution (physics §11.2)
+  hydrostatic       §5.3, Fig 10: density against rho_c sech^2 x and the residual (physics §11.3)
+  blast_wave        §6.1, Fig 11: SPH-interpolated density map, symmetry, div B, particle disorder (physics §11.4)
 """
 from __future__ import annotations
 

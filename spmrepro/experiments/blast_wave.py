@@ -1,11 +1,11 @@
-"""§6.1, Fig 11: the magnetised blast wave of [TP12] (spec §11.4) as an SPH-interpolated density map.
+"""§6.1, Fig 11: the magnetised blast wave of [TP12] (physics §11.4) as an SPH-interpolated density map.
 
-Map: rho(r) = sum_b m_b W(|r - x_b|, h_b) on the centres of an n x n grid over the periodic box (spec §11.7),
+Map: rho(r) = sum_b m_b W(|r - x_b|, h_b) on the centres of an n x n grid over the periodic box (physics §11.7),
 with the scene's kernel and every particle's own h, and periodic images.
 
 Measures per run:
   mirror_asymmetry   max over the map of |rho(x, y) - rho(-x, y)| and |rho(x, y) - rho(x, -y)|, over max rho
-                     (the set-up is symmetric under both reflections; spec §12.12: "preserved to noise")
+                     (the set-up is symmetric under both reflections, so this is noise; physics §11.4)
   div_B_mean, div_B_max   of h |div B| / |B| over the particles (TP12: errors of 0.1-1 % with cleaning)
   disorder           spread of the nearest-neighbour distance d_1 in units of the local spacing sqrt(m/rho):
                      std(q)/mean(q) of q = d_1 / sqrt(m/rho) (0 on a perfect lattice), and the fraction of

@@ -1,12 +1,12 @@
-"""§5.2, Fig 9: colliding isothermal flows along B against the exact two-shock solution (spec §11.2).
+"""§5.2, Fig 9: colliding isothermal flows along B against the exact two-shock solution (physics §11.2).
 
 Gas at density rho_1 flows at +-u towards x = 0 (u = 3.75, c = 1). B is parallel to the shock normal, so the
 exact solution is the hydrodynamic one: two isothermal shocks moving out at V with
     V (u + V) = c^2,  V = (sqrt(u^2 + 4 c^2) - u)/2 = 0.25,  rho_2 / rho_1 = ((u + V)/c)^2 = 16,
 gas at rest between them, shocks at +-V t (+-0.05 at t = 0.2).
 
-Measures per run (the analysis window is |x| < 1; the scene's free ends lie further out):
-  plateau_mean, plateau_std   rho over the particles with |x| < 0.03 (spec §11.7)
+Measures per run (the analysis window is |x| < 1; the scene's periodic seam lies further out):
+  plateau_mean, plateau_std   rho over the particles with |x| < 0.03 (physics §11.7)
   disturbance_x               outermost |x| < 1 where |rho/rho_1 - 1| > 5 % (settled particles scatter by
                               ~1e-3, the jump is 15)
   h_upstream                  median h of the upstream particles (0.5 < |x| < 1), the resolution scale

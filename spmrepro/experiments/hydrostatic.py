@@ -1,4 +1,4 @@
-"""§5.3, Fig 10: isothermal hydrostatic equilibrium under g_x = -g0 tanh(x/a) (spec §11.3).
+"""§5.3, Fig 10: isothermal hydrostatic equilibrium under g_x = -g0 tanh(x/a) (physics §11.3).
 
 c^2 d ln rho / dx = g_x gives rho_eq = rho_c cosh(x/a)^(-g0 a / c^2); for [I15]'s g0 = 2, a = 1, c = 1 that is
 rho_c sech^2 x. rho_c follows from the mass between the walls at |x| = L: the scene's uniform start rho_0

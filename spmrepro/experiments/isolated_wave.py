@@ -1,4 +1,4 @@
-"""§5.1, Fig 8: an isolated velocity pulse on a lattice against the exact d'Alembert split (spec §11.1).
+"""§5.1, Fig 8: an isolated velocity pulse on a lattice against the exact d'Alembert split (physics §11.1).
 
 Initial state: uniform rho, isothermal sound speed c, dv_x = A f(x), f(x) = exp(-((x - x0)/w)^2), no
 density perturbation. The linear solution is two half-amplitude pulses running at +-c:
@@ -9,7 +9,7 @@ analysis averages v_x over each column and compares the right-moving half (x > x
 Measures per run (units of the scene: lengths in box units, speeds in c):
   peak_x, peak_v   the right-moving pulse's maximum (parabola through the three highest columns);
                    exact: x0 + c t and A/2
-  l1_error         (1/N_col) sum over columns with x > x0 of |dv_x - exact|   (spec §11.7)
+  l1_error         (1/N_col) sum over columns with x > x0 of |dv_x - exact|   (physics §11.7)
   reach_ahead      how far the numerical disturbance runs ahead of the exact pulse: the last column
                    where |dv_x| exceeds 5 % of A/2, minus the same point of the exact profile
                    (0 for a shape-keeping pulse; the xi = 1 wave train of [I15] Fig 8a makes it > 0)

@@ -1,2 +1,2 @@
-"""The 2D SPMHD particle engine (issue 4): state, neighbours, density, pair forces, Riemann solver,
+"""The 2D SPMHD particle engine: state, neighbours, density, pair forces, Riemann solver,
 effects, leapfrog integration, scene configs and the `simulate` command."""

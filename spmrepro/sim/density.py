@@ -1,18 +1,18 @@
-"""Summation density, smoothing length and the grad-h factor Omega (paper eq 6; spec §4).
+"""Summation density, smoothing length and the grad-h factor Omega (paper eq 6; physics §4).
 
 rho_a = sum_b m_b W_ab(h_a) (self term included), h_a = h_fact (m_a / rho_a)^(1/2),
 Omega_a = 1 + h_a / (2 rho_a) sum_b m_b dW_ab(h_a)/dh_a   (d = 2).
 Per particle a safeguarded Newton-Raphson on f(h) = m (h_fact/h)^2 - rho(h): every iterate is
 kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or Omega <= 0, is
-replaced by bisection (spec §4 fallback), as is every step after NEWTON_ITERATIONS.
-Converged when |dh|/h < tol (1e-4, spec §4 CHOICE).
+replaced by bisection (physics §4), as is every step after NEWTON_ITERATIONS.
+Converged when |dh|/h < tol (1e-4, our choice; physics §4).
 
 The neighbour search and the solve are one pass (DensitySolve, run by neighbours.fill_rows): a particle's row is scanned
 (neighbours.scan_row), its squared distances kept in a scratch row, and its h iterated from them at
 once, while the row and its neighbours' positions are in cache; the distances do not change while h_a
 is iterated. The kernel slopes are not kept: the gradient and force loops take
-their own (8 bytes per neighbour slot, a third of a particle's memory; docs/as-built.md "Not keeping
-the kernel slopes").
+their own (keeping them would cost 8 bytes per neighbour slot, ~360 B per particle at 45 neighbours,
+beside the ~930 B per particle that `python bench/memory.py` measures).
 """
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ JIT = dict(cache=True, error_model="numpy")
 # a prange body twice: alone, which is what runs in the process that compiles, and again inside the caller,
 # which is what the disk cache keeps. With fastmath LLVM fused different multiply-adds in the two copies,
 # so a process that compiled the density solve and one that loaded it from the cache differed at 1e-16
-# (docs/as-built.md "Compiled or cached"); without fastmath both copies round the same.
+# (docs/explanation/determinism.md); without fastmath both copies round the same.
 DENSITY_JIT = dict(JIT, parallel=True)
 MAX_ITERATIONS = 60
 NEWTON_ITERATIONS = 10  # then bisection only

@@ -1,9 +1,9 @@
-"""The physics a scene can name, each a small object the engine composes (DESIGN.md "composed effects").
+"""The physics a scene can name, each a small object the engine composes.
 
-Equation of state (spec §2): `Isothermal` (P = c^2 rho) or `Adiabatic` (P = (gamma-1) rho u, with the
-energy equation). Optional terms: `Cleaning` (Dedner hyperbolic/parabolic cleaning, spec §7),
-`TanhGravity` (g_x = -g0 tanh(x / scale), spec §11.3) and `Drag` (v <- (1 - f) v after each step,
-spec §8). A term that is not named is None and is never called.
+Equation of state (physics §2): `Isothermal` (P = c^2 rho) or `Adiabatic` (P = (gamma-1) rho u, with the
+energy equation). Optional terms: `Cleaning` (Dedner hyperbolic/parabolic cleaning, physics §7),
+`TanhGravity` (g_x = -g0 tanh(x / scale), physics §11.3) and `Drag` (v <- (1 - f) v after each step,
+physics §8). A term that is not named is None and is never called.
 """
 from __future__ import annotations
 
@@ -41,7 +41,7 @@ class Isothermal:
 
 @dataclass(frozen=True)
 class Adiabatic:
-    """P = (gamma - 1) rho u; du/dt from the pair loop (spec §5.3, §6.8)."""
+    """P = (gamma - 1) rho u; du/dt from the pair loop (physics §5.3, §6.8)."""
 
     gamma: float = 5.0 / 3.0
     adiabatic = True
@@ -59,9 +59,9 @@ class Adiabatic:
 
 @dataclass(frozen=True)
 class Cleaning:
-    """Dedner cleaning: d psi/dt = -c_h^2 div B - psi / tau - psi div v / 2, tau = h / (sigma c_h) (spec §7).
+    """Dedner cleaning: d psi/dt = -c_h^2 div B - psi / tau - psi div v / 2, tau = h / (sigma c_h) (physics §7).
 
-    c_h is the global maximum fast speed each step (spec §7 CHOICE); sigma = 0.3 (spec §7 CHOICE).
+    c_h is the global maximum fast speed each step and sigma = 0.3 (our choices, physics §7).
     """
 
     sigma: float = 0.3
@@ -99,7 +99,7 @@ class TanhGravity:
 
 @dataclass(frozen=True)
 class Drag:
-    """v <- (1 - fraction) v after each full step (spec §8 CHOICE for [I15]'s -0.005 v / dt)."""
+    """v <- (1 - fraction) v after each full step (how we apply [I15]'s -0.005 v / dt; physics §8)."""
 
     fraction: float = 0.005
 

@@ -1,8 +1,8 @@
-"""The particle engine: one right-hand-side evaluation and the kick-drift-kick step (spec §8, §11.6).
+"""The particle engine: one right-hand-side evaluation and the kick-drift-kick step (physics §8, §11.6).
 
 `Physics` names the effects of a run; `Engine.evaluate` builds ghosts and the neighbour list, solves
 density/h/Omega, and calls the pair loop once; `Engine.step` is the leapfrog predictor-corrector of
-spec §8 ([NDS] stepND_leapfrog): x += dt v + dt^2 a / 2 (reflected at walls), q* = q + dt qdot, rates at (x, q*),
+physics §8 ([NDS] stepND_leapfrog): x += dt v + dt^2 a / 2 (reflected at walls), q* = q + dt qdot, rates at (x, q*),
 q = q + dt (qdot_old + qdot_new) / 2 for q in (v, b, u, psi). A global step
 dt = min_a(C_cour h_a / vsig_a, C_force sqrt(h_a / |a_a|)).
 After every step the guards stop the run on a NaN or a non-positive density, h or energy.
@@ -36,7 +36,7 @@ class Physics:
     ("symmetric", [NDS] imagforce=6; default) or W(h_a) ("paper", [I15] eq 7 as printed). They agree
     for constant h (the linear analysis) but not across a shock: with "paper" the xi = 1/2
     cancellation of magnetic pressure and tension along B fails where h jumps, and the beta = 0.1
-    colliding-flow plateau (spec §11.2) comes out at rho ~ 12 instead of 16 (tests/test_sim_shock.py).
+    colliding-flow plateau (physics §11.2) comes out at rho ~ 12 instead of 16 (tests/test_sim_shock.py).
     """
 
     kernel: Kernel = field(default_factory=lambda: get_kernel("truncated-gaussian"))
@@ -215,12 +215,12 @@ class Engine:
         return buf[:rows]
 
     def timestep(self, r: Rates) -> float:
-        """dt = min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles (spec §8)."""
+        """dt = min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles (physics §8)."""
         return float(leapfrog.timestep(self.state.h, r.vsig, r.dv, self.physics.courant, self.physics.force_factor))
 
     # -- the step --------------------------------------------------------------------------------------
     def step(self, dt: float | None = None) -> float:
-        """Advance one leapfrog step (spec §8); returns the dt taken."""
+        """Advance one leapfrog step (physics §8); returns the dt taken."""
         s, ph, r0 = self.state, self.physics, self.rates
         dt = self.dt if dt is None else dt
         leapfrog.drift(s.x, s.v, r0.dv, dt, 0.5 * dt * dt)
@@ -253,10 +253,10 @@ class Engine:
         return {q: rate for q, rate in rates.items() if rate is not None}
 
     def guard(self) -> None:
-        """Raise GuardError naming step, time and the first bad particle (issue 4, item 6)."""
+        """Raise GuardError naming step, time and the first bad particle."""
         guards.check(self.state, self.physics.eos.adiabatic)
 
-    # -- diagnostics (spec §11.7) ---------------------------------------------------------------------
+    # -- diagnostics (physics §11.7) ---------------------------------------------------------------------
     def near_pair_separation(self) -> np.ndarray:
         """Per particle: the distance to its nearest neighbour over the local mean spacing h / h_fact
         (guards.check_clumping), from the last evaluation's neighbour rows and pair table, i.e. at the
@@ -270,7 +270,7 @@ class Engine:
         return distance / (s.h / self.physics.h_fact)
 
     def div_B_error(self, B2: np.ndarray | None = None) -> np.ndarray:
-        """h |div B| / |B| per particle (spec §11.7); zero where B = 0 and for a run without a field.
+        """h |div B| / |B| per particle (physics §11.7); zero where B = 0 and for a run without a field.
         `B2`: |B|^2 per particle, if the caller has it."""
         s, r = self.state, self.rates
         if r.div_B is None:
@@ -280,7 +280,7 @@ class Engine:
             return np.where(B2 > 0, s.h * np.abs(r.div_B) / np.sqrt(B2), 0.0)
 
     def diagnostics(self) -> dict[str, float]:
-        """The history's row for this step: energies, momentum, mass, max|v|, the div B error (spec §11.7).
+        """The history's row for this step: energies, momentum, mass, max|v|, the div B error (physics §11.7).
         Run every step, so its reductions avoid numpy's slow paths over the length-2 axis of an (N, 2) array,
         with the same bits: the squares' sums by columns, the momentum's row-after-row sum as a cumsum."""
         s, r = self.state, self.rates
@@ -307,6 +307,6 @@ class Engine:
 
 
 def squared_norm(a: np.ndarray) -> np.ndarray:
-    """|a_i|^2 for an (N, 2) array, by columns: numpy's sum over the length-2 row axis gives the same bits
-    ~10x slower."""
+    """|a_i|^2 for an (N, 2) array, by columns: numpy's sum over the length-2 row axis gives the same bits,
+    slower."""
     return a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1]

@@ -1,20 +1,20 @@
-"""The pair terms of the rates loop, one numba function per physical term (spec §5, §6, §7).
+"""The pair terms of the rates loop, one numba function per physical term (physics §5, §6, §7).
 
 `pairloop.py` assembles, for a scene's effect set, one pair loop that calls exactly the terms below
 that the scene names; this module holds the physics. Each function is compiled inline into the loop.
 Magnetic fields are HL units (no 4 pi).
 
-Notation (spec §3, §5.3, §6.6): e = (x_a - x_b)/r, F_a = dW/dr(r, h_a) <= 0,
+Notation (physics §3, §5.3, §6.6): e = (x_a - x_b)/r, F_a = dW/dr(r, h_a) <= 0,
 A_a = F_a / (Omega_a rho_a^2), g_ab = A_a + A_b, Fbar = (F_a/Omega_a + F_b/Omega_b)/2,
 T.e = -(P + B^2/2) e + B (B.e). Every force below is per unit partner mass m_b.
 
 Stress treatments (the pair force before the xi term):
-  central     g_ab (T_a + T_b).e / 2                             (spec §6.6 "central", linear = eq 19)
-  artificial  (A_a T_a + A_b T_b).e + viscosity                  (eq 7 + spec §5.3)
-  riemann     g_ab T*.e,  T*.e = -(P*_t - B_par^2/2) e + B_par B*_perp e_perp   (eq 9, spec §6.6)
-The energy equation is the one conjugate to each force (spec §5.3 ideal term, plus
+  central     g_ab (T_a + T_b).e / 2                             (physics §6.6 "central", linear = eq 19)
+  artificial  (A_a T_a + A_b T_b).e + viscosity                  (eq 7 + physics §5.3)
+  riemann     g_ab T*.e,  T*.e = -(P*_t - B_par^2/2) e + B_par B*_perp e_perp   (eq 9, physics §6.6)
+The energy equation is the one conjugate to each force (physics §5.3 ideal term, plus
 -1/2 sum m_b v_ab.(f_ab - f_ab^standard), which returns to heat the work of the non-standard part of the
-pair force: spec §6.8 generalised so that total energy is conserved exactly for xi = 0).
+pair force: physics §6.8 generalised so that total energy is conserved exactly for xi = 0).
 """
 from __future__ import annotations
 
@@ -25,14 +25,14 @@ import numba
 from .riemann import alfven_field_star
 
 STRESS_KINDS = ("central", "artificial", "riemann")
-C_SHOCK = 3.0  # [I02] first-order switch (spec §6.3)
+C_SHOCK = 3.0  # [I02] first-order switch (physics §6.3)
 
 # gradient layout: d rho/dx, d rho/dy, dP/dx, dP/dy, dvx/dx, dvx/dy, dvy/dx, dvy/dy
 N_GRAD = 8
 
 INLINE = dict(inline="always")
 # The pair loops (pairloop.py) let LLVM fuse multiply-adds and multiply by reciprocals: results move
-# at round-off only and the loops run ~8% faster. No nnan/ninf/reassoc: NaNs and infs propagate as
+# at round-off only and the loops run faster. No nnan/ninf/reassoc: NaNs and infs propagate as
 # IEEE says, so the guards (guards.py) still see them.
 PAIR_JIT = dict(cache=True, error_model="numpy", parallel=True, fastmath={"contract", "arcp"})
 
@@ -71,13 +71,13 @@ def reflect_gradients(n_real, parent, flip, grad):
 # -- stress treatments ---------------------------------------------------------------------------------
 @numba.njit(**INLINE)
 def central_stress(g, tax, tay, tbx, tby):
-    """g_ab (T_a + T_b).e / 2 (spec §6.6 "central"; its linearisation is eq 19)."""
+    """g_ab (T_a + T_b).e / 2 (physics §6.6 "central"; its linearisation is eq 19)."""
     return 0.5 * g * (tax + tbx), 0.5 * g * (tay + tby)
 
 
 @numba.njit(**INLINE)
 def fast_speed_along(cs2, bx, by, ex, ey, rho):
-    """Fast magnetosonic speed along e (spec §5.3, HL units)."""
+    """Fast magnetosonic speed along e (physics §5.3, HL units)."""
     va2 = (bx * bx + by * by) / rho
     be = bx * ex + by * ey
     s = cs2 + va2
@@ -87,7 +87,7 @@ def fast_speed_along(cs2, bx, by, ex, ey, rho):
 
 @numba.njit(**INLINE)
 def artificial_viscosity(alpha_v, v_sig, vdote, rhobar, fbar):
-    """Pair viscosity along e, alpha_v (v_sig - v_ab.e) v_ab.e Fbar / rhobar for approaching pairs (spec §5.3)."""
+    """Pair viscosity along e, alpha_v (v_sig - v_ab.e) v_ab.e Fbar / rhobar for approaching pairs (physics §5.3)."""
     if vdote < 0.0:
         return alpha_v * (v_sig - vdote) / rhobar * vdote * fbar
     return 0.0
@@ -95,13 +95,13 @@ def artificial_viscosity(alpha_v, v_sig, vdote, rhobar, fbar):
 
 @numba.njit(**INLINE)
 def artificial_resistivity(alpha_b, v_sig, rhobar, fbar):
-    """Coefficient k of d(B/rho)/dt += k (B_a - B_b), k = alpha_B v_sig Fbar / rhobar^2 (spec §5.3)."""
+    """Coefficient k of d(B/rho)/dt += k (B_a - B_b), k = alpha_B v_sig Fbar / rhobar^2 (physics §5.3)."""
     return alpha_b * v_sig / (rhobar * rhobar) * fbar
 
 
 @numba.njit(**INLINE)
 def artificial_conduction(alpha_u, pa, pb, ua, ub, rhobar, fbar):
-    """Conduction alpha_u sqrt(|P_a - P_b| / rhobar) (u_a - u_b) Fbar / rhobar (spec §5.3)."""
+    """Conduction alpha_u sqrt(|P_a - P_b| / rhobar) (u_a - u_b) Fbar / rhobar (physics §5.3)."""
     return alpha_u * math.sqrt(abs(pa - pb) / rhobar) / rhobar * (ua - ub) * fbar
 
 
@@ -110,22 +110,21 @@ def _minmod3(p, q, r):
     """minmod(p, q, r): the smallest in magnitude if all three share a sign, else 0.
 
     Written without branches (the smallest is positive only if all are, the largest negative only if
-    all are): the signs of smooth-flow slopes are noise, and the branches were mispredicted (-9 % of
-    the pair loop). Returns exactly the value the branching form returns.
+    all are): the signs of smooth-flow slopes are noise, so branches on them are mispredicted. Returns exactly the value the branching form returns.
     """
     return max(min(p, min(q, r)), 0.0) + min(max(p, max(q, r)), 0.0)
 
 
 @numba.njit(**INLINE)
 def half_jump(qa, qb, slope):
-    """Limited half-spacing change mm(2D, d, 2(2d - D))/2 with D = q_a - q_b, d = slope*ds (spec §6.3)."""
+    """Limited half-spacing change mm(2D, d, 2(2d - D))/2 with D = q_a - q_b, d = slope*ds (physics §6.3)."""
     delta = qa - qb
     return 0.5 * _minmod3(2.0 * delta, slope, 2.0 * (2.0 * slope - delta))
 
 
 @numba.njit(**INLINE)
 def reconstruct(r, rhoa, rhob, pa, pb, vpar_a, vpar_b, drho_a, drho_b, dp_a, dp_b, dv_a, dv_b):
-    """Second-order states at the pair midpoint (spec §6.3): rho, P and v_par of R (= a) and L (= b).
+    """Second-order states at the pair midpoint (physics §6.3): rho, P and v_par of R (= a) and L (= b).
 
     d*_a, d*_b: the slopes along e of rho, P (e.grad q) and v_par (e.(grad v).e) at a and b. v_par is
     reconstructed only where both velocity slopes agree in sign; a non-positive reconstructed rho or P
@@ -160,13 +159,13 @@ def along2(gxx, gxy, gyx, gyy, ex, ey):
 
 @numba.njit(**INLINE)
 def is_shock(vdote, c2a, c2b):
-    """First-order switch (spec §6.3): approaching faster than C_SHOCK^-1 of the slower perpendicular speed."""
+    """First-order switch (physics §6.3): approaching faster than C_SHOCK^-1 of the slower perpendicular speed."""
     return (vdote < 0.0) & ((C_SHOCK * vdote) ** 2 > min(c2a, c2b))  # `&`, not `and`: no branch on vdote's sign
 
 
 @numba.njit(**INLINE)
 def compressive_states(gamma, rho_r, rho_l, p_r, p_l, bperp_a, bperp_b):
-    """The sides of the pair's compressive Riemann problem (spec §6.4, eq 9): total pressures
+    """The sides of the pair's compressive Riemann problem (physics §6.4, eq 9): total pressures
     P_t = P + B_perp^2/2, Lagrangian impedances C = sqrt(rho (gamma P + B_perp^2)) and effective indices
     Gamma = C^2 / (rho P_t), as (P_t, C, Gamma) of L, then of R. B_perp = 0 for hydrodynamics."""
     ptr = p_r + 0.5 * bperp_a * bperp_a
@@ -178,7 +177,7 @@ def compressive_states(gamma, rho_r, rho_l, p_r, p_l, bperp_a, bperp_b):
 
 @numba.njit(**INLINE)
 def riemann_magnetic_stress(g, p_star, ex, ey, bae, bbe, sqrt_rho_a, sqrt_rho_b, va_perp, vb_perp, ba_perp, bb_perp):
-    """g_ab T*.e with B*_perp from the Alfven characteristics (eq 9, spec §6.5, §6.6).
+    """g_ab T*.e with B*_perp from the Alfven characteristics (eq 9, physics §6.5, §6.6).
 
     Returns the force and B_par (the mean of both sides), which sets the Riemann resistivity.
     """
@@ -192,7 +191,7 @@ def riemann_magnetic_stress(g, p_star, ex, ey, bae, bbe, sqrt_rho_a, sqrt_rho_b,
 
 @numba.njit(**INLINE)
 def riemann_resistivity(bpar, rhobar, fbar):
-    """Coefficient of the Riemann solver's dissipative field change, |B_par| rhobar^-5/2 Fbar (spec §6.6)."""
+    """Coefficient of the Riemann solver's dissipative field change, |B_par| rhobar^-5/2 Fbar (physics §6.6)."""
     inv_sqrt = 1.0 / math.sqrt(rhobar)
     return abs(bpar) * inv_sqrt * (inv_sqrt * inv_sqrt) * (inv_sqrt * inv_sqrt) * fbar
 
@@ -212,7 +211,7 @@ def xi_sums(bae, bbe, aa, ab, fa, fb, afa, afb, own_h):
 
 @numba.njit(**INLINE)
 def cleaning_flux(psia, psib, aa, ab, ex, ey):
-    """The pair's -grad(psi)/rho in conjugate form, (psi_a A_a + psi_b A_b) e (spec §7)."""
+    """The pair's -grad(psi)/rho in conjugate form, (psi_a A_a + psi_b A_b) e (physics §7)."""
     c = psia * aa + psib * ab
     return c * ex, c * ey
 
@@ -221,5 +220,5 @@ def cleaning_flux(psia, psib, aa, ab, ex, ey):
 @numba.njit(**INLINE)
 def work_to_heat(vabx, vaby, pfx, pfy, stdx, stdy):
     """-1/2 v_ab.(f_ab - f_ab^standard): the work of the pair force's non-standard part, returned to heat
-    (spec §6.8 generalised; makes total energy conserved exactly for xi = 0)."""
+    (physics §6.8 generalised; makes total energy conserved exactly for xi = 0)."""
     return -0.5 * (vabx * (pfx - stdx) + vaby * (pfy - stdy))

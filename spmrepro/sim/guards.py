@@ -1,4 +1,4 @@
-"""Guards: stop on a NaN or a non-positive density, smoothing length or energy (issue 4 item 6).
+"""Guards: stop on a NaN or a non-positive density, smoothing length or energy.
 
 `first_bad` scans the state once (numba) and returns the first offending particle and what is wrong,
 so the message can name the step, the time and the particle.
@@ -78,10 +78,10 @@ def check(state, adiabatic: bool) -> None:
                          f"({np.asarray(values[i]).tolist()})")
 
 
-# -- the tensile instability (issue 10, item 11) -------------------------------------------------------
+# -- the tensile instability ---------------------------------------------------------------------------
 def xi_min(beta: float) -> float:
     """The smallest xi with a stable compressible mode at k = pi/dx along B: (1 - beta)/2 for beta < 1, else 0
-    (paper eq 26, spec §5)."""
+    (paper eq 26, physics §5)."""
     return max(0.0, 0.5 * (1.0 - beta))
 
 
@@ -138,10 +138,9 @@ def check_clumping(state, separation: np.ndarray) -> None:
 
     SPH pressure between neighbours is repulsive, so in a stable run neighbours stay at about the local
     mean spacing: 1 on the lattice, >= 0.25 behind a 16-fold one-dimensional compression (the beta = 0.1
-    colliding-flow plateau), and a shock front pushes fewer than 1 % of the particles below 0.2 (measured:
-    the 1st percentile stays >= 0.33 in the 64^2 blast wave at xi = 1 and 1/2). Below xi_min the
+    colliding-flow plateau), and a shock front leaves them well above CLUMP_SEPARATION. Below xi_min the
     magnetic tension term is attractive at the kernel scale and particles pair up, the separation
-    falling to ~0.01 (xi = 0.3, beta = 0.1 isolated pulse: the 1st percentile goes 0.56 -> 0.06 in 10 steps).
+    falling to a small fraction of the spacing within a few steps.
 
     `separation`: per particle, the distance to its nearest neighbour over the local mean spacing
     h / h_fact ~ sqrt(m / rho) (Engine.near_pair_separation): 1 on a square lattice, ~1/sqrt(C) where a shock

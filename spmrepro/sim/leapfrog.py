@@ -1,4 +1,4 @@
-"""The per-particle arithmetic of the leapfrog step and the timestep (spec §8), as numba loops.
+"""The per-particle arithmetic of the leapfrog step and the timestep (physics §8), as numba loops.
 
 Each loop does, element by element, exactly the floating-point operations of the numpy expression in
 its docstring, in the same order (no fastmath: no fused multiply-adds), so the results are the numpy
@@ -20,7 +20,7 @@ TIMESTEP_BLOCKS = 64
 
 @numba.njit(**PAR_JIT)
 def drift(x, v, a, dt, half_dt2):
-    """x += dt v + (dt^2/2) a (spec §8 predictor for positions)."""
+    """x += dt v + (dt^2/2) a (physics §8 predictor for positions)."""
     for i in prange(x.shape[0]):
         for j in range(x.shape[1]):
             x[i, j] += dt * v[i, j] + half_dt2 * a[i, j]
@@ -85,7 +85,7 @@ def predict_h(h, div_v, half_dt):
 
 @numba.njit(**PAR_JIT)
 def timestep(h, vsig, dv, courant, force_factor):
-    """min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles, |a| = sqrt(a_x^2 + a_y^2) (spec §8);
+    """min(C_cour h / vsig, C_force sqrt(h / |a|)) over particles, |a| = sqrt(a_x^2 + a_y^2) (physics §8);
     a criterion whose denominators all vanish gives inf, and a NaN is passed over (every comparison with
     it is false; the guards, which run before, name it). TIMESTEP_BLOCKS fixed blocks in parallel, then
     the least of their minima (a minimum is exact: the same dt on any number of threads)."""

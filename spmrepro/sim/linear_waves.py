@@ -1,4 +1,4 @@
-"""Small-amplitude waves on a lattice, measured with the engine: the bridge to the linear analysis (spec §12 item 6).
+"""Small-amplitude waves on a lattice, measured with the engine: the bridge to the linear analysis (physics §11.0).
 
 Set-up as in the linear analysis ([I15] Sec. 3): square lattice with Delta x = 1, rho0 = 1, c = 1
 (isothermal), B0 along x with beta = 8 pi P0 / B0^2 (HL: B0 = sqrt(2 / beta)), constant h, and

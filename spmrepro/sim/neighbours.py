@@ -1,9 +1,9 @@
-"""Ghost images and the cell-list neighbour search (spec §9).
+"""Ghost images and the cell-list neighbour search (physics §9).
 
 Boundaries are realised by ghost particles appended after the N real ones:
   periodic axis -> shifted copies (every image within the search width, so a box thinner than the
                    kernel support, e.g. a strip a few rows high, is handled exactly);
-  wall axis     -> mirror images about the wall (spec §9, [NDS] ibound=2); the pair table reverses their
+  wall axis     -> mirror images about the wall (physics §9, [NDS] ibound=2); the pair table reverses their
                    normal velocity, tangential B and psi (pairloop.pack).
 Corner ghosts are the products of both. Ghosts carry the parent's properties, so the pair loops see a
 plain set of positions and never apply a minimum image.
@@ -15,10 +15,9 @@ pair sum is symmetric. A row is found by scan_row, called by the one pass of den
 that solves each particle's density from its row as soon as the row is scanned (fill_rows lays the
 rows out and repeats the pass when one outgrows its room). The rows lie end to end in one flat array, each with room for its own count at
 the last build plus a few slots (start[a + 1] - start[a]), not padded to the longest row: in the
-512^2 blast wave the longest row grows to ~2.5x the mean (the particles beside the shock, where h
-jumps and the gather-and-scatter criterion takes the larger h), and padded rows, with the kernel slopes
-the density solve then kept in the same layout (12 bytes per slot), held ~1.4 kB per particle of which
-~0.8 kB were padding.
+blast wave the longest row grows to a multiple of the mean (the particles beside the shock, where h
+jumps and the gather-and-scatter criterion takes the larger h), so rows padded to the longest would be
+mostly padding.
 """
 from __future__ import annotations
 
@@ -213,7 +212,7 @@ class Cells:
 
 
 def cell_list(x_ext: np.ndarray, hs_ext: np.ndarray, radius: float) -> Cells:
-    # per column: numpy's axis-0 reduction of an (N, 2) array is ~10x slower than two column reductions
+    # per column: numpy's axis-0 reduction of an (N, 2) array is slower than two column reductions
     lo = np.array([x_ext[:, 0].min(), x_ext[:, 1].min()])
     span = np.array([x_ext[:, 0].max(), x_ext[:, 1].max()]) - lo
     cell = radius * max(float(hs_ext.min()), float(hs_ext.max()) / MAX_CELL_SPAN)

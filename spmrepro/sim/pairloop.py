@@ -1,4 +1,4 @@
-"""The pair loop of a scene, assembled from its effect set and compiled once per set (issue 9).
+"""The pair loop of a scene, assembled from its effect set and compiled once per set.
 
 `EffectSet` names what the pair loop computes: the stress treatment, second-order reconstruction,
 whether there is a magnetic field (then induction, div B, magnetic stress), the xi correction and its
@@ -48,7 +48,7 @@ class EffectSet:
     """What the pair loop computes; every field is a compile-time choice (one compiled loop per set)."""
 
     stress: str = "riemann"        # central | artificial | riemann
-    second_order: bool = True      # riemann only: reconstructed states (spec §6.3)
+    second_order: bool = True      # riemann only: reconstructed states (physics §6.3)
     magnetic: bool = True          # a field: induction, div B, magnetic stress
     xi: bool = True                # the xi correction (magnetic only; off at xi = 0)
     xi_own_h: bool = True          # its B_b part with grad W(h_b) ("symmetric") or grad W(h_a) ("paper")
@@ -190,7 +190,7 @@ def pack({pack_args}):
 
     Rows past the N real ones are ghosts: the parent's row, with the ghost's position, and for a mirror
     wall the velocity's normal component, B's tangential component and psi reversed (a mirror image of the
-    MHD state: B a pseudovector, div B and so psi odd; docs/as-built.md "Walls").
+    MHD state: B a pseudovector, div B and so psi odd; physics §9).
     """
     n = m.size
     for i in prange(x_ext.shape[0]):
@@ -239,7 +239,7 @@ def pack({pack_args}):
 
 @numba.njit(**PAIR_JIT)
 def gradients({gradient_args}):
-    """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (spec §6.3).
+    """(grad q)_a = sum_b m_b/rho_b (q_b - q_a) grad_a W_ab(h_a) for q = rho, P, v_x, v_y (physics §6.3).
 
     A gather over each particle's full neighbour row: the sum uses h_a only, so there is nothing to share
     between a and b. The row's distances first, then its kernel slopes f'(r_ab/h_a) in a loop that
@@ -882,7 +882,7 @@ def pair_loop(effects: EffectSet):
     A set that is not in numba's cache is compiled in a child process, and every process, the first
     too, then loads it from the cache. numba compiles a prange body twice, alone and again inside its
     caller; a process that compiles runs the first, the cache keeps the second, and with fastmath LLVM
-    may fuse different multiply-adds in the two (docs/as-built.md "Compiled or cached"). So whatever a
+    may fuse different multiply-adds in the two (docs/explanation/determinism.md). So whatever a
     template's arithmetic, every process runs the same machine code and gives the same bits.
     """
     path = module_path(effects)

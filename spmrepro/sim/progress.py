@@ -89,7 +89,7 @@ class Progress:
         return False
 
     def eta(self, fraction: float) -> str:
-        """Remaining wall time, extrapolated linearly in `fraction` from this session's start."""
+        """Remaining wall time, extrapolated linearly in `fraction` from `start_fraction`, where this process started."""
         gained = fraction - self.start_fraction
         if gained <= 0:
             return "unknown"

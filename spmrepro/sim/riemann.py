@@ -1,12 +1,12 @@
-"""Pairwise Riemann problems of GSPM (spec §6.4, §6.5), as numba scalar functions.
+"""Pairwise Riemann problems of GSPM (physics §6.4, §6.5), as numba scalar functions.
 
 `total_pressure_star` (`acoustic_start`, then `iterate_pressure` where the start is not exact): the
 compressive 1D problem along the pair axis, unknowns (rho, v_par) with total pressure
 P_t = P + B_perp^2/2 (HL units) and an effective index Gamma = rho c_perp^2 / P_t per side; the
-two-shock/rarefaction iteration of van Leer as written in [CW03] eqs 17-23 (spec §6.4).
-`alfven_star`: the method of characteristics for the transverse field and velocity (spec §6.5, HL).
+two-shock/rarefaction iteration of van Leer as written in [CW03] eqs 17-23 (physics §6.4).
+`alfven_star`: the method of characteristics for the transverse field and velocity (physics §6.5, HL).
 
-Convention (spec §6.2): particle b is the left state L, particle a the right state R, the axis points
+Convention (physics §6.2): particle b is the left state L, particle a the right state R, the axis points
 from b to a.
 """
 from __future__ import annotations
@@ -24,7 +24,7 @@ ACOUSTIC_LIMIT = 1e-3
 
 @numba.njit(inline="always")
 def _wave(x, c, gam):
-    """Lagrangian wave speed W_K and its slope Z_K at x = P*/P_K (spec §6.4).
+    """Lagrangian wave speed W_K and its slope Z_K at x = P*/P_K (physics §6.4).
 
     Within |x - 1| < NEAR_ONE both are their second-order Taylor series (error ~|x-1|^3 < 1e-9,
     far below the iteration tolerance), which keeps pow/log out of the smooth-flow pairs.
@@ -49,7 +49,7 @@ def _wave(x, c, gam):
 
 @numba.njit(inline="always")
 def acoustic_start(pl, vl, cl, pr, vr, cr):
-    """The acoustic (linearised) P* of the compressive problem, and whether it must be iterated (spec §6.4).
+    """The acoustic (linearised) P* of the compressive problem, and whether it must be iterated (physics §6.4).
 
     The start is exact to O(jump^2): where it lies within ACOUSTIC_LIMIT of both sides' pressures that is
     below the iteration's tolerance and it is the answer. Written without branches (a select and `&`) so
@@ -63,7 +63,7 @@ def acoustic_start(pl, vl, cl, pr, vr, cr):
 
 @numba.njit(inline="always")
 def iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr):
-    """P* by the two-shock/rarefaction iteration from the start p ([CW03] eqs 17-23, spec §6.4), until
+    """P* by the two-shock/rarefaction iteration from the start p ([CW03] eqs 17-23, physics §6.4), until
     |dP*| < 1e-6 P* or RIEMANN_ITERATIONS updates ([I02]: 5 are enough)."""
     floor = PRESSURE_FLOOR * min(pl, pr)
     for _ in range(RIEMANN_ITERATIONS):
@@ -81,7 +81,7 @@ def iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr):
 
 @numba.njit(cache=True, inline="always")
 def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
-    """P* of the compressive Riemann problem (the pair force needs only P*; spec §6.4): the acoustic start,
+    """P* of the compressive Riemann problem (the pair force needs only P*; physics §6.4): the acoustic start,
     iterated where it is not exact. The pair loop calls the two parts in separate passes over a chunk.
 
     pl, pr: total pressures; vl, vr: velocities along the axis; cl, cr: Lagrangian impedances
@@ -95,7 +95,7 @@ def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
 
 @numba.njit(cache=True, inline="always")
 def star_velocity(p, pl, vl, cl, gl, pr, vr, cr, gr):
-    """v*_par at a given P* (spec §6.4 'Result'), for tests and diagnostics."""
+    """v*_par at a given P* (physics §6.4 'Result'), for tests and diagnostics."""
     wl, zl = _wave(p / pl, cl, gl)
     wr, zr = _wave(p / pr, cr, gr)
     return (zl * (vl - (p - pl) / wl) + zr * (vr + (p - pr) / wr)) / (zl + zr)
@@ -103,7 +103,7 @@ def star_velocity(p, pl, vl, cl, gl, pr, vr, cr, gr):
 
 @numba.njit(cache=True, inline="always")
 def alfven_star(rho_l, vperp_l, bperp_l, rho_r, vperp_r, bperp_r, sign_b):
-    """(v*_perp, B*_perp) from the Alfven characteristics (spec §6.5, HL units; sign_b = sign B_par)."""
+    """(v*_perp, B*_perp) from the Alfven characteristics (physics §6.5, HL units; sign_b = sign B_par)."""
     sl = math.sqrt(rho_l)
     sr = math.sqrt(rho_r)
     inv = 1.0 / (sl + sr)

@@ -1,4 +1,4 @@
-"""Settled random particles (spec §10 CHOICE), made once per scene key and reused by every run that shares it.
+"""Settled random particles (physics §10), made once per scene key and reused by every run that shares it.
 
 1. nx*ny positions uniform at random in the scene's box, numpy.random.default_rng(seed).
 2. Equal masses at rho0 = 1 (the run rescales the masses to its own density; the positions do not
@@ -9,7 +9,7 @@
    rattling at max|v| ~ 3e-4 c long after its density has settled). Not settled after 20000 steps
    is an error.
 
-A long box is filled with copies of a settled periodic patch (spec §10 item 4, see `settle`).
+A long box is filled with copies of a settled periodic patch (physics §10, see `settle`).
 
 The file (.npz) holds the positions `x`, the `key` (JSON: box, boundary kinds, count, kernel, h_fact,
 seed and the settling parameters above), and the diagnostics (rms density error, max speed, steps, why
@@ -57,7 +57,7 @@ def _uniform(rng, n, lo, hi):
 
 
 def tiles(count, length) -> tuple[int, int]:
-    """Copies of a periodic patch per axis (spec §10 item 4): the divisor of the particle count on that
+    """Copies of a periodic patch per axis (physics §10): the divisor of the particle count on that
     axis nearest to length / shortest length, so the patch is about square."""
     side = min(length)
     return tuple(min((d for d in range(1, n + 1) if n % d == 0), key=lambda d: (abs(d - L / side), d))
@@ -107,7 +107,7 @@ def settle(cfg: dict, progress: bool | None = None) -> tuple[np.ndarray, dict]:
     """Steps 1-3 for the scene `cfg` (validated whole first); returns (positions, diagnostics).
 
     A box longer than it is wide (the colliding-flow strip is 36 : 1) is filled with copies of a settled
-    periodic patch about as long as the box is wide (spec §10 item 4): relaxing it whole would take
+    periodic patch about as long as the box is wide (physics §10): relaxing it whole would take
     thousands of steps per e-fold of its longest density modes, overdamped by the per-step damping.
     Along a wall axis the tiled box is then relaxed once more with the walls.
     """

@@ -1,8 +1,8 @@
-"""Particle state as a structure of arrays, the simulation box, and lattice set-up (spec §1, §9, §10).
+"""Particle state as a structure of arrays, the simulation box, and lattice set-up (physics §1, §9, §10).
 
-Magnetic fields are stored in Heaviside-Lorentz units (spec §1 CHOICE: B_HL = B_G / sqrt(4 pi)), so no
-4 pi appears in the particle loops; `gauss_to_hl` / `hl_to_gauss` convert at set-up and output.
-The evolved field variable is b = B / rho (spec §5.2).
+Magnetic fields are stored in Heaviside-Lorentz units (physics §1: B_HL = B_G / sqrt(4 pi)), so no 4 pi
+appears in the particle loops; `gauss_to_hl` / `hl_to_gauss` convert at set-up and output.
+The evolved field variable is b = B / rho (physics §5.2).
 """
 from __future__ import annotations
 
@@ -20,18 +20,18 @@ BOUNDARY_KINDS = {"periodic": PERIODIC, "wall": WALL}
 
 
 def gauss_to_hl(B):
-    """Gaussian field -> Heaviside-Lorentz field (spec §1)."""
+    """Gaussian field -> Heaviside-Lorentz field (physics §1)."""
     return np.asarray(B, dtype=float) / SQRT_4PI
 
 
 def hl_to_gauss(B):
-    """Heaviside-Lorentz field -> Gaussian field (spec §1)."""
+    """Heaviside-Lorentz field -> Gaussian field (physics §1)."""
     return np.asarray(B, dtype=float) * SQRT_4PI
 
 
 @dataclass(frozen=True)
 class Box:
-    """Axis-aligned 2D box [lo, hi) with a boundary kind per axis (PERIODIC or WALL, spec §9)."""
+    """Axis-aligned 2D box [lo, hi) with a boundary kind per axis (PERIODIC or WALL, physics §9)."""
 
     lo: tuple[float, float]
     hi: tuple[float, float]
@@ -59,7 +59,7 @@ class Box:
 
     def reflect(self, x: np.ndarray, *vectors: np.ndarray) -> None:
         """Mirror particles that crossed a wall back inside (x -> 2 x_wall - x) and reverse the normal
-        component of each of `vectors` (velocity, acceleration) for them, in place (spec §9 walls)."""
+        component of each of `vectors` (velocity, acceleration) for them, in place (physics §9 walls)."""
         for axis in range(2):
             if self.boundary[axis] != WALL:
                 continue
@@ -77,7 +77,7 @@ class State:
 
     Evolved: x (N,2), v (N,2), b = B/rho (N,2, HL units), u (N,) specific internal energy (adiabatic
     runs; zeros otherwise), psi (N,) cleaning field (zeros without cleaning).
-    Derived by the density solve: rho, h, omega (grad-h factor, spec §4).
+    Derived by the density solve: rho, h, omega (grad-h factor, physics §4).
     """
 
     x: np.ndarray
@@ -109,7 +109,7 @@ class State:
 
 
 def lattice_positions(box: Box, shape: tuple[int, int]) -> np.ndarray:
-    """Square/rectangular lattice offset half a spacing from the box edges (spec §10), shape (nx*ny, 2)."""
+    """Square/rectangular lattice offset half a spacing from the box edges (physics §10), shape (nx*ny, 2)."""
     nx, ny = shape
     if nx < 1 or ny < 1:
         raise InputError(f"particles.lattice: need positive counts, got {list(shape)!r}")
