@@ -1,4 +1,4 @@
-"""The accuracy-cost atlas (issue 11): its measures on known inputs, and the quick pipeline end to end."""
+"""The accuracy-cost atlas: its measures on known inputs, and the quick pipeline end to end."""
 import csv
 import json
 import math

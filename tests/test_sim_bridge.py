@@ -1,6 +1,6 @@
 """The bridge between the two halves: lattice waves in the engine travel at the solver's speed.
 
-Issue 4 and spec §12 item 6.
+The engine's side of the linear cross-check, physics §11.0.
 """
 import numpy as np
 import pytest
@@ -23,7 +23,7 @@ def predicted_slow_speed(k_over_pi, xi):
 def test_slow_wave_travels_at_the_predicted_phase_speed(k_over_pi, xi):
     measured = phase_speed(standing_wave(k_over_pi, xi, beta=BETA))
     predicted = predicted_slow_speed(k_over_pi, xi)
-    # issue 4: within 2% (measured: 0.01-0.3%, limited by the zero-crossing fit over ~2 periods)
+    # within 2 % (this test's four cases agree to 0.01-0.3 %, limited by the zero-crossing fit over ~2 periods)
     assert measured == pytest.approx(predicted, rel=0.02)
     if xi == 1.0:
         assert measured > 1.5  # far above the sound speed c = 1: the paper's point

@@ -2,18 +2,17 @@
 
 A first process steps a scene with an empty numba cache and an empty pair-loop directory (it compiles
 everything and fills both); a second steps the same scene with both filled (it compiles nothing). Their
-arrays must agree bit for bit. Until the fix in docs/as-built.md ("Compiled or cached") they did not:
-numba compiles a prange body twice, alone and again inside its caller; the compiling process runs the
-first, the cache keeps the second, and with fastmath LLVM fused different multiply-adds in the two
-(the density solve differed at 1e-16 after one call; this test failed on ['x', 'v', 'h', 'rho', 'omega',
-'rate_dv', 'rate_div_v', 'rate_vsig', 't']). The pair loops keep fastmath; since session 9 a set missing
-from the cache is compiled in a child process and every process loads it (sim/pairloop.py), which the
-test checks too: a template change that made the two copies round differently (a select for a branch
-in the reconstruction did) cannot split the processes any more.
+arrays must agree bit for bit. numba compiles a prange body twice, alone and again inside its caller;
+the compiling process runs the first, the cache keeps the second, and with fastmath LLVM may fuse
+different multiply-adds in the two, so the two processes would differ at 1e-16
+(docs/explanation/determinism.md). The density solve is therefore compiled without fastmath. The pair
+loops keep fastmath, and a set missing from the cache is compiled in a child process and every process
+loads it (sim/pairloop.py), which the test checks too: a template whose two copies round differently
+cannot split the processes.
 
 The scene has the cheapest effect set (central stress, hydrodynamics, isothermal: little to compile) with
 variable h, colliding streams and particles displaced off the lattice, so distances are generic (the GSPM
-benchmark scene on its exact 32^2 lattice gave the same bits both ways over 5 steps even with the bug).
+benchmark scene on its exact 32^2 lattice can give the same bits both ways even when the copies differ).
 """
 import os
 import subprocess

@@ -1,4 +1,4 @@
-"""Dedner divergence cleaning on a seeded div B blob (spec §7, §12 item 8)."""
+"""Dedner divergence cleaning on a seeded div B blob (physics §7)."""
 import numpy as np
 
 from spmrepro.sim.effects import Adiabatic, Cleaning

@@ -1,4 +1,4 @@
-"""Effects as units (issue 9 items 1, 2): each scene's pair loop holds only the terms it names.
+"""Effects as units: each scene's pair loop holds only the terms it names.
 
 For every effect, a physics without it has no array for it (Rates, the particle table, the half-pair
 accumulator) and its generated loop does not call the term; a hydrodynamic run equals the MHD loop at
@@ -159,7 +159,7 @@ def test_the_fastmath_loops_call_only_inlined_functions(effects):
     caller that compiled it, and numba caches that machine code for every later caller; and (b) be linked
     either from fresh IR, which LLVM may inline (and then it contracts the loop's own multiply-adds
     differently), or from the cache, which it cannot: results would depend on which process compiled what
-    first (docs/as-built.md "Not keeping the kernel slopes": du moved at 1e-15 in session 6's trial)."""
+    first, at 1e-15 (docs/explanation/determinism.md)."""
     seen, todo = set(), []
     for node in ast.walk(ast.parse(source(effects))):
         if isinstance(node, ast.ImportFrom) and node.module.startswith("spmrepro"):

@@ -1,6 +1,6 @@
 """Particle engine: lattice equilibrium, conservation, induction sign, guards.
 
-Spec §4, §5, §8 and §12 items 2-4 and 7.
+Physics §4 (density, smoothing length), §5 (standard SPMHD), §8 (the leapfrog).
 """
 import math
 
@@ -34,13 +34,13 @@ def disturbed_state(seed=1, n=16, eos_energy=1.5):
 def test_uniform_lattice_reproduces_rho0_and_stays_at_rest(stress, xi):
     s = uniform_state(BOX, (16, 16), 1.0, 1.2, B_hl=(3.0, 1.0), u0=1.5)
     eng = Engine(s, BOX, Physics(stress=stress, xi=xi, eos=Adiabatic(1.4), cleaning=Cleaning()))
-    # truncated Gaussian, h = 1.2 dx: summation density 1 - O(tail e^-9.61 = 6.7e-5) (spec §12 item 2)
+    # truncated Gaussian, h = 1.2 dx: summation density 1 - O(tail e^-9.61 = 6.7e-5) (physics §4)
     assert np.abs(s.rho - 1.0).max() < 1e-4
     assert np.abs(s.omega - 1.0).max() < 1e-3
     assert np.ptp(s.rho) < 1e-13  # every lattice particle identical to round-off
     for _ in range(10):
         eng.step()
-    # forces vanish by lattice symmetry; round-off only (spec §12 item 3)
+    # forces vanish by lattice symmetry; round-off only
     assert np.abs(s.v).max() < 1e-12
     assert np.abs(s.B - s.B[0]).max() < 1e-12
     assert np.abs(s.u - 1.5).max() < 1e-12
@@ -50,10 +50,10 @@ def test_density_newton_raphson_on_disturbed_lattice():
     s = disturbed_state()
     s.h *= 1.3  # a poor first guess
     eng = Engine(s, BOX, Physics(stress="central"))
-    # h = h_fact (m/rho)^(1/2) to the Newton tolerance 1e-4 (spec §4)
+    # h = h_fact (m/rho)^(1/2) to the Newton tolerance 1e-4 (physics §4)
     assert np.abs(s.h / (1.2 * np.sqrt(s.m / s.rho)) - 1.0).max() < 2e-4
     eng.step()
-    # from the predicted h of the previous step Newton converges in a few iterations (spec §12 item 2)
+    # from the predicted h of the previous step Newton converges in a few iterations (physics §4)
     assert eng.rates.density_iterations <= 5
 
 
@@ -111,7 +111,7 @@ def test_adiabatic_energy_drift_is_second_order_in_dt(stress):
 
 
 def test_induction_sign_linear_shear():
-    """v_x = k y acting on B = B_y y-hat grows B_x as k B_y t (spec §12 item 7)."""
+    """v_x = k y acting on B = B_y y-hat grows B_x as k B_y t (the induction equation's sign, physics §5.2)."""
     box = Box((0.0, -0.5), (1.0, 0.5))
     k, by, t_end = 1.0, 1.0, 0.01
     s = uniform_state(box, (32, 32), 1.0, 1.2, B_hl=(0.0, by))

@@ -1,4 +1,4 @@
-"""Cell-list neighbours against brute force, with strongly varying smoothing lengths (spec §9), through the
+"""Cell-list neighbours against brute force, with strongly varying smoothing lengths (physics §9), through the
 pass the engine runs: neighbours.fill_rows with density.DensitySolve, which scans each row and solves its density
 at once."""
 import numpy as np

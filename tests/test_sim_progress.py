@@ -1,4 +1,4 @@
-"""What a user sees in a log (issue 8 item 8): status lines with simulated time, step, dt, ETA; the compile notice."""
+"""What a user sees in a log: status lines with simulated time, step, dt, ETA; the compile notice."""
 import json
 
 import yaml

@@ -1,6 +1,6 @@
-"""No change in results (issue 9 item 3): small scenes stepped by today's engine against the arrays the
-engine wrote before the pair loop was assembled from effects (tests/data/make_engine_reference.py says
-how and at which commits they were made): scenes that cover every effect set, and the four experiment
+"""No change in results: small scenes stepped by the current engine against arrays stored from a reference
+engine whose pair loop is written by hand, not assembled from effects (tests/data/make_engine_reference.py
+says how and at which commits they were made): scenes that cover every effect set, and the four experiment
 scenes at small size.
 
 Tolerance: 1e-12 of each array's largest magnitude. Reordered sums (the fixed half-pair blocks, terms
@@ -42,8 +42,8 @@ def reference():
 
 
 def close(new, old):
-    """Largest difference relative to the array's scale; an array the effect set no longer has (None)
-    must have been zero before."""
+    """Largest difference relative to the array's scale; an array the effect set does not have (None)
+    must be zero in the reference."""
     if new is None:
         return float(np.abs(old).max())
     scale = max(float(np.abs(old).max()), 1e-300)
@@ -51,10 +51,10 @@ def close(new, old):
 
 
 @pytest.mark.parametrize("path, name", CASES, ids=[name for _, name in CASES])
-def test_engine_reproduces_pre_refactor_results(reference, path, name):
+def test_engine_reproduces_the_reference_results(reference, path, name):
     ref = {k.split("/", 1)[1]: v for k, v in reference[path].items() if k.startswith(name + "/")}
     cfg = json.loads(str(ref["scene"]))
-    cfg["physics"]["stress"] = cfg["physics"].pop("dissipation")  # the key's name before issue 9
+    cfg["physics"]["stress"] = cfg["physics"].pop("dissipation")  # the stored scenes use the reference engine's key name
     scene = build_scene(cfg)
     initial = {k[len("initial_"):]: v.copy() for k, v in ref.items() if k.startswith("initial_")}
     engine = Engine(State(**initial), scene.box, scene.physics)

@@ -1,4 +1,4 @@
-"""Pairwise Riemann solver and method of characteristics (spec §6.4, §6.5, §12 item 5)."""
+"""Pairwise Riemann solver and method of characteristics (physics §6.4, §6.5)."""
 import math
 
 import pytest
@@ -26,7 +26,7 @@ def test_inutsuka_tube_star_pressure():
 
 
 def test_isothermal_mach4_collision():
-    # isothermal (Gamma = 1), c = 1, rho = 1, v = +-3.75: exact two-shock P* = 16, v* = 0 (spec §11.2)
+    # isothermal (Gamma = 1), c = 1, rho = 1, v = +-3.75: exact two-shock P* = 16, v* = 0 (physics §11.2)
     args = (1.0, 3.75, 1.0, 1.0, 1.0, -3.75, 1.0, 1.0)
     p = total_pressure_star(*args)
     v = star_velocity(p, *args)

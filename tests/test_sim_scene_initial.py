@@ -1,6 +1,6 @@
 """Scene keys for the paper's experiments: piecewise states, the pulse, the stop condition, `--set`.
 
-Spec §11.1 (pulse), §11.2 (colliding flows: a left and a right state), §11.3 (stop when max|v| < 1e-3).
+Physics §11.1 (pulse), §11.2 (colliding flows: a left and a right state), §11.3 (stop when max|v| < 1e-3).
 """
 import json
 
@@ -54,7 +54,7 @@ def test_a_side_overrides_pressure_and_field_of_an_adiabatic_gas():
 
 
 @pytest.mark.parametrize("pulse,width", [
-    ({"amplitude": 0.01, "width_h": 3}, 3 * 1.2 * 0.05),  # w = 3 h0, h0 = h_fact dx (spec §11.1)
+    ({"amplitude": 0.01, "width_h": 3}, 3 * 1.2 * 0.05),  # w = 3 h0, h0 = h_fact dx (physics §11.1)
     ({"amplitude": -0.02, "width": 0.2, "centre": 0.25}, 0.2),
 ])
 def test_pulse_is_the_gaussian_of_the_formula(pulse, width):
@@ -65,7 +65,7 @@ def test_pulse_is_the_gaussian_of_the_formula(pulse, width):
 
 
 def test_beta_can_refer_to_another_pressure():
-    """Spec §11.3: beta refers to the central P = 1 of the equilibrium, not the initial rho0 = 0.482."""
+    """Physics §11.3: beta refers to the central P = 1 of the equilibrium, not the initial rho0 = 0.482."""
     cfg = dict(BASE, initial={"density": 0.482, "magnetic_field": {"beta": 0.01, "pressure": 1.0}})
     s = build_scene(cfg).state
     np.testing.assert_allclose(hl_to_gauss(s.B[:, 0]), np.sqrt(800 * np.pi), rtol=1e-14)
@@ -121,7 +121,7 @@ def test_bad_new_keys_are_one_line_errors(path, value, message):
     assert message in str(err.value) and "\n" not in str(err.value)
 
 
-# -- the stop condition (spec §11.3: stop when max|v| < 1e-3) --------------------------------------------
+# -- the stop condition (physics §11.3: stop when max|v| < 1e-3) --------------------------------------------
 def simulate(*args):
     return CliRunner().invoke(cli, ["simulate", *map(str, args), "--no-progress"])
 
@@ -218,7 +218,7 @@ def test_exponent_numbers_without_a_dot_are_floats(tmp_path):
 
 @pytest.mark.parametrize("name", ["isolated-wave", "colliding-flows", "hydrostatic", "blast-wave"])
 def test_experiment_scenes_build(name):
-    """The four experiment scenes (spec §11.5) are valid; settled ones with their random start."""
+    """The four experiment scenes (physics §11.5) are valid; settled ones with their random start."""
     from spmrepro.sim.scene import read_scene_yaml
     from spmrepro.sim.settle import random_positions
 
@@ -230,5 +230,5 @@ def test_experiment_scenes_build(name):
         assert s.m.sum() == pytest.approx(np.tanh(2.0), rel=1e-14)
         np.testing.assert_allclose(hl_to_gauss(s.B[:, 0]), np.sqrt(80 * np.pi), rtol=1e-12)  # beta 0.1 at P = 1
     if name == "blast-wave":
-        np.testing.assert_allclose(s.B[:, 0], 10.0, rtol=1e-14)  # B_HL = 10 (spec §11.4)
+        np.testing.assert_allclose(s.B[:, 0], 10.0, rtol=1e-14)  # B_HL = 10 (physics §11.4)
         assert s.n == 512 * 512

@@ -1,4 +1,4 @@
-"""Settled random particles (spec §10): deterministic file, rms density error < 1e-3, key checks.
+"""Settled random particles (physics §10): deterministic file, rms density error < 1e-3, key checks.
 
 One small glass (8 x 8 in a walled, y-periodic square box, so not tiled) is settled twice, on 1 and
 on 2 numba threads (~2000 steps each: slow). The key checks use a file of unsettled random positions with the right key.
@@ -75,7 +75,7 @@ def test_settling_twice_on_one_and_two_threads_gives_the_same_bytes(glass):
 
 @pytest.mark.slow
 def test_settled_density_error_is_below_the_spec_target(glass):
-    """rms(rho/rho0 - 1) < 1e-3 (spec §10), recomputed by the engine for the run's own density."""
+    """rms(rho/rho0 - 1) < 1e-3 (physics §10), recomputed by the engine for the run's own density."""
     scene_file, (one, _) = glass
     side = json.loads(one.with_suffix(".json").read_text())
     assert side["rms_density_error"] < SETTLING["rms_tolerance"] and side["end"] in ("converged", "plateau")

@@ -1,7 +1,7 @@
-"""Shock capturing: the isothermal Mach-4 colliding flow (spec §11.2) on a thin perturbed-lattice strip.
+"""Shock capturing: the isothermal Mach-4 colliding flow (physics §11.2) on a thin perturbed-lattice strip.
 
-Exact plateau rho = 16 between shocks at x = +-0.25 t ([I15] Sec. 5.2). Half the spec's box
-(|x| < 1, periodic) and t = 0.1: the rarefactions from the periodic seam reach |x| = 0.525, far from
+Exact plateau rho = 16 between shocks at x = +-0.25 t ([I15] Sec. 5.2). A box |x| < 1,
+periodic, and t = 0.1: the rarefactions from the periodic seam reach |x| = 0.525, far from
 the plateau |x| < 0.015 that is measured.
 """
 import numpy as np

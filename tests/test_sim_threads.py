@@ -1,4 +1,4 @@
-"""The same answer on any number of threads (issue 9 item 6): `spmrepro simulate --threads 1` and
+"""The same answer on any number of threads: `spmrepro simulate --threads 1` and
 `--threads 2` write bit-identical arrays.
 
 Each run is a fresh process with NUMBA_NUM_THREADS=2, so two threads exist even on a one-core machine.

@@ -1,4 +1,4 @@
-"""Walls keep particles inside (spec §9): a particle that crosses a wall in a step is mirrored back.
+"""Walls keep particles inside (physics §9): a particle that crosses a wall in a step is mirrored back.
 
 Mirror ghosts push gas away from a wall, but a fast or nearly pressureless particle can still
 overshoot in one step; the step reflects it (position mirrored, normal velocity and acceleration reversed).
@@ -69,7 +69,7 @@ def test_walls_conserve_tangential_momentum_with_an_oblique_field(stress):
     """The mirror ghosts are the MHD state's mirror image (tangential B and psi reversed, B a pseudovector),
     so every wall pair (a, b') has its mirror (b, a') with the opposite tangential force: at xi = 0 the
     y-momentum is conserved to round-off. With B copied unchanged ([NDS]) the walls push the gas along
-    themselves in proportion to B_x B_y: 1e-2 of sum m|v_y| after these 10 steps (docs/as-built.md "Walls")."""
+    themselves in proportion to B_x B_y: 1e-2 of sum m|v_y| after these 10 steps (physics §9)."""
     from spmrepro.sim.effects import Adiabatic, Cleaning
 
     box = Box((0.0, 0.0), (1.0, 1.0), (WALL, PERIODIC))

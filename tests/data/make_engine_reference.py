@@ -1,27 +1,27 @@
-"""Write tests/data/engine_reference.npz: small scenes stepped by the engine as it was before issue 9.
+"""Write tests/data/engine_reference.npz: small scenes stepped by a fixed reference engine, on one thread.
 
 Made by running this script at main commit 4ffa97f ("scene: one missing-key/default rule for numbers and
-vectors"), the last commit before the pair loop was assembled from effects, on one thread:
+vectors"), whose pair loop is one hand-written loop rather than assembled from effects, on one thread:
 
     git worktree add /tmp/ref 4ffa97f && cd /tmp/ref && NUMBA_NUM_THREADS=1 python tests/data/make_engine_reference.py
 
 tests/data/experiment_reference.npz holds the four experiment scenes of config/scenes (isolated wave,
-colliding flows, hydrostatic, blast wave) at 16-32 particles a side, on lattices (the settled particles
-came later), made the same way at main commit 18ec754 ("scene: piecewise left/right states, a Gaussian
-pulse, ..."), the last commit before the pair loop was assembled from effects that parses their keys:
+colliding flows, hydrostatic, blast wave) at 16-32 particles a side, on lattices (that commit has no
+settled particles), made the same way at main commit 18ec754 ("scene: piecewise left/right states, a
+Gaussian pulse, ..."), which has the hand-written pair loop and a scene parser that reads their keys:
 
     git worktree add /tmp/ref2 18ec754 && cd /tmp/ref2 && cp .../tests/data/make_engine_reference.py tests/data/ \
         && NUMBA_NUM_THREADS=1 python tests/data/make_engine_reference.py --experiments
 
 The scenes with walls and a magnetic field (riemann-first-order-walls, artificial-blast-walls and the
-hydrostatic experiment) were stepped again from their stored initial states when the mirror ghosts got the
-MHD state's mirror parity (tangential B and psi reversed; an intended change of results, session 5,
-docs/as-built.md "Walls"), with the code of that commit, on one thread:
+hydrostatic experiment) are stepped again from their stored initial states with mirror ghosts that carry
+the MHD state's mirror parity (tangential B and psi reversed, physics §9), by the code of the commit that
+introduced it, on one thread:
 
     NUMBA_NUM_THREADS=1 python tests/data/make_engine_reference.py --restep riemann-first-order-walls \
         artificial-blast-walls hydrostatic
 
-tests/test_sim_regression.py builds each stored scene with today's code, starts it from the stored initial
+tests/test_sim_regression.py builds each stored scene with the current code, starts it from the stored initial
 state, takes the same number of steps and compares every array. Each scene is 16^2 particles and
 STEPS steps, so that shocks, walls, the second-order limiter and the density iteration are all exercised.
 """

@@ -1,4 +1,4 @@
-"""The stress suite (issue 10): hard cases and bad input, each recorded for the README's Reliability section.
+"""The stress suite: hard cases and bad input, each recorded for the README's Reliability section.
 
 Markers: `stress_quick` (in the default `pytest` run, CI) and `stress_full` (the slow rest; deselected unless
 the -m expression names it):
@@ -7,8 +7,8 @@ the -m expression names it):
     SPMREPRO_RELIABILITY=README.md .venv/bin/python -m pytest tests/stress -m 'stress_quick or stress_full'
                                                   # ... and rewrite the README's Reliability section from it
 
-Every case calls `record(item, outcome)` with its class (the numbered items of issue 10) and what the
-command gave; at the end of the session the table of cases is written if SPMREPRO_RELIABILITY names a file.
+Every case calls `record(item, outcome)` with its class (a key of CLASSES) and what the command gave;
+at the end of the pytest run the table of cases is written if SPMREPRO_RELIABILITY names a file.
 """
 from __future__ import annotations
 
@@ -159,7 +159,7 @@ def pytest_runtest_makereport(item, call):
             r.setdefault("nodeid", item.nodeid)
 
 
-def pytest_sessionfinish(session, exitstatus):
+def pytest_sessionfinish():  # pluggy passes only the arguments a hook names
     target = os.environ.get("SPMREPRO_RELIABILITY")
     if not target or not RECORDS:
         return

@@ -1,4 +1,4 @@
-"""Items 8 and 9 of issue 10: pipeline config errors in one line naming the key; tampered reference files fail."""
+"""Classes 8 and 9 (conftest.CLASSES): pipeline config errors in one line naming the key; tampered reference files fail."""
 import copy
 import json
 import re
@@ -65,7 +65,7 @@ def test_snakemake_reports_one_line_first(tmp_path, record, override, key):
 
 
 def test_snakemake_refuses_a_duplicate_key(tmp_path, record):
-    """Issue 10 item 5 for the pipeline: snakemake's loader keeps the last of two equal keys; ours refuses them."""
+    """Class 5 for the pipeline: snakemake's loader keeps the last of two equal keys; ours refuses them."""
     extra = tmp_path / "dup.yaml"
     extra.write_text("results_dir: results/quick\nresults_dir: results/other\n")
     proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--configfile", str(extra)],

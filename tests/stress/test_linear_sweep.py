@@ -1,4 +1,4 @@
-"""Item 13, linear half: the vectorised dispersion solver over beta x xi x kernel x h x |k|, on and off the field
+"""Class 13 (conftest.CLASSES), linear half: the vectorised dispersion solver over beta x xi x kernel x h x |k|, on and off the field
 axis. No NaN or inf anywhere; the stability flag at k = pi/dx along B flips exactly at xi_min = (1 - beta)/2
 (paper eq 26); each branch's omega^2 is continuous in |k| across the branch crossing."""
 import itertools

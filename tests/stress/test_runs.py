@@ -1,4 +1,4 @@
-"""Items 7, 10, 11, 12 and the particle half of 13 of issue 10: runs that lose nothing, hard cases detected."""
+"""Classes 7, 10, 11, 12 and the particle half of 13 (conftest.CLASSES): runs that lose nothing, hard cases detected."""
 import json
 import shutil
 
@@ -203,7 +203,7 @@ BLAST = "config/scenes/blast-wave.yaml"
 def test_blast_wave_128(tmp_path, record, xi):
     """The blast wave (beta = 0.02, P 100 in 1) at 128^2 to t = 0.03. Bound on the total-energy error:
     no term of the scheme creates energy (Riemann dissipation moves kinetic into thermal energy, Dedner
-    damping and the xi term's div B part only remove it, spec §6-7), so E may rise only by the leapfrog's
+    damping and the xi term's div B part only remove it, physics §6-7), so E may rise only by the leapfrog's
     own second-order error, < 1e-3 E0; and the non-conservative div B terms act only where the blast has
     bent the field, so E may fall by at most the magnetic energy of the disturbed particles (|v| > 1e-3 v_max)."""
     out = tmp_path / "out"
