@@ -78,7 +78,8 @@ def correct(q, old, rate0, rate1, half_dt):
 
 @numba.njit(**PAR_JIT)
 def predict_h(h, div_v, half_dt):
-    """h *= 1 + (dt/2) div v (the smoothing length's predictor, d ln h/dt = -div v / d with d = 2)."""
+    """h *= 1 + half_dt div v: the smoothing length predicted over one step dt = 2 half_dt from
+    d ln h/dt = div v / d with d = 2 (h follows (m/rho)^(1/d), physics §4)."""
     for i in prange(h.size):
         h[i] *= 1.0 + half_dt * div_v[i]
 
