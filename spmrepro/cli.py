@@ -1,6 +1,8 @@
-"""The `spmrepro` command line: a thin click layer over the package, one subcommand group per stage.
+"""The `spmrepro` command line: a thin click layer over the package.
 
-Bad input of any kind ends in one line on stderr naming the parameter and value, and exit code 2.
+The commands a user types sit at the top level; the steps the Snakemake rules run sit under
+`spmrepro pipeline`. Bad input of any kind ends in one line on stderr naming the parameter and value,
+and exit code 2.
 """
 from __future__ import annotations
 
@@ -10,6 +12,8 @@ import sys
 import click
 
 from .errors import InputError
+
+CONTEXT_SETTINGS = {"help_option_names": ["-h", "--help"]}
 
 
 class SpmreproGroup(click.Group):
@@ -22,6 +26,9 @@ class SpmreproGroup(click.Group):
         except InputError as err:
             click.echo(f"spmrepro: error: {err}", err=True)
             sys.exit(2)
+        except click.exceptions.NoArgsIsHelpError as err:
+            click.echo(err.ctx.get_help())
+            sys.exit(0)
         except click.exceptions.Exit as err:
             sys.exit(err.exit_code)
         except click.ClickException as err:
@@ -36,21 +43,29 @@ class SpmreproGroup(click.Group):
 
 
 class LazyGroup(SpmreproGroup):
-    """The top-level group: each subcommand's module is imported only when that subcommand runs, and
-    `spmrepro --help` lists the short helps of COMMANDS without importing any of them (no numba,
-    matplotlib or scipy), so help is instant."""
+    """A group whose subcommands' modules are imported only when that subcommand runs: its help lists
+    the short helps of its table without importing any of them (no numba, matplotlib or scipy), so
+    `spmrepro -h` is instant. `sections` is a list of (heading, {name: (loader, short help)})."""
+
+    def __init__(self, *args, sections=(), **kwargs):
+        super().__init__(*args, **kwargs)
+        self.sections = list(sections)
+
+    def _table(self):
+        return {name: entry for _, table in self.sections for name, entry in table.items()}
 
     def list_commands(self, ctx):
-        return list(COMMANDS)
+        return list(self._table())
 
     def get_command(self, ctx, name):
-        if name not in COMMANDS:
-            return None
-        return COMMANDS[name][0]()
+        entry = self._table().get(name)
+        return entry[0]() if entry else None
 
     def format_commands(self, ctx, formatter):
-        with formatter.section("Commands"):
-            formatter.write_dl([(name, short_help) for name, (_, short_help) in COMMANDS.items()])
+        width = max(map(len, self._table()))   # one column for every section
+        for heading, table in self.sections:
+            with formatter.section(heading):
+                formatter.write_dl([(name.ljust(width), short_help) for name, (_, short_help) in table.items()])
 
 
 def _command(module: str, name: str):
@@ -58,33 +73,45 @@ def _command(module: str, name: str):
     return lambda: getattr(importlib.import_module(module, __package__), name)
 
 
-def _linear_group():
-    from .linear.cli import linear
-    from .linear.scans import scan_command
-
-    linear.add_command(scan_command)
-    return linear
-
-
-# name -> (loader, the one-line help `spmrepro --help` shows)
-COMMANDS = {
-    "linear": (_linear_group, "The dispersion solver: point, points, and pipeline scans."),
-    "plot": (_command(".figures.cli", "plot_command"), "Draw one paper figure from data files."),
-    "figure": (_command(".figures.cli", "figure_command"), "Rebuild one paper figure and what it needs (snakemake)."),
-    "claims": (_command(".checks.cli", "claims_command"), "Build the paper-claims table from data files."),
-    "check": (_command(".checks.cli", "check_command"), "Recompute the stored reference numbers; list each miss."),
-    "reference": (_command(".checks.cli", "reference_group"), "Rewrite the stored reference numbers (reference update)."),
-    "simulate": (_command(".sim.cli", "simulate"), "Run a particle scene (snapshots, checkpoints, resume)."),
-    "settle": (_command(".sim.cli", "settle_command"), "Make the settled random particles a scene needs."),
+# name -> (loader, the one-line help the group's listing shows)
+PIPELINE_COMMANDS = {
+    "scan": (_command(".linear.scans", "scan_command"), "Run one linear job of the config; write its data file."),
+    "plot": (_command(".figures.cli", "plot_command"), "Draw one paper figure from its data files."),
+    "claims": (_command(".checks.cli", "claims_command"), "Build the paper-claims table from the data files."),
     "analyse": (_command(".experiments.cli", "analyse_command"), "Reduce an experiment's snapshots to figure data."),
-    "atlas": (_command(".atlas.cli", "atlas"), "The accuracy-cost atlas: linear errors, engine costs, pulse runs."),
+    "atlas": (_command(".atlas.cli", "atlas"), "The accuracy-cost atlas: errors, costs, table, figure."),
 }
 
 
-@click.group(cls=LazyGroup)
+@click.group("pipeline", cls=LazyGroup, sections=[("Steps", PIPELINE_COMMANDS)],
+             short_help="The pipeline's own steps, the commands the Snakemake rules call.")
+def pipeline():
+    """The pipeline's own steps: the commands the Snakemake rules (workflow/rules/*.smk) call.
+
+    Each reads data files, or a config section as JSON (--spec, what the rules pass), and writes the files
+    named by -o. To rebuild a figure and what it needs, run `spmrepro figure N` (or snakemake) rather than
+    these by hand."""
+
+
+COMMANDS = {
+    "linear": (_command(".linear.cli", "linear"), "The dispersion relation at one or many wavevectors."),
+    "simulate": (_command(".sim.cli", "simulate"), "Run a particle scene (snapshots, checkpoints, resume)."),
+    "settle": (_command(".sim.cli", "settle_command"), "Make the settled random particles a scene needs."),
+    "draw": (_command(".sim.draw", "draw_command"), "Draw a snapshot to a PNG: particles or the SPH map."),
+    "figure": (_command(".figures.cli", "figure_command"), "Rebuild one paper figure and what it needs (snakemake)."),
+    "check": (_command(".checks.cli", "check_command"), "Recompute the stored reference numbers; list each miss."),
+    "reference": (_command(".checks.cli", "reference_group"), "Rewrite the stored reference numbers."),
+}
+GROUPS = {"pipeline": (lambda: pipeline, pipeline.short_help)}
+
+
+@click.group("spmrepro", cls=LazyGroup, context_settings=CONTEXT_SETTINGS,
+             sections=[("Commands", COMMANDS), ("Pipeline steps", GROUPS)])
 @click.version_option(package_name="spmrepro")
 def cli():
-    """Reproduce Iwasaki's SPMHD dispersion analysis and particle experiments."""
+    """Reproduce Iwasaki's SPMHD dispersion analysis and particle experiments.
+
+    Run `spmrepro COMMAND -h` for a command's options."""
 
 
 def main():

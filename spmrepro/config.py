@@ -2,7 +2,7 @@
 
 The one schema is `spmrepro/config.schema.yaml` (package data, so an installed package finds it):
 snakemake's `validate()` checks the merged config against it when the pipeline loads, and this module
-checks a config file (or a single job section handed to `spmrepro linear scan`) against the same
+checks a config file (or a single job section handed to `spmrepro pipeline scan`) against the same
 schema, so both report the same errors.
 Every error is an `InputError` whose message names the key path and the bad value.
 """

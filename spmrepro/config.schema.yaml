@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   Configuration of the spmrepro pipeline (config/config.yaml; config/quick.yaml overrides sizes for CI).
-  Each entry under `linear` is one linear job: a YAML section that `spmrepro linear scan` turns into
+  Each entry under `linear` is one linear job: a YAML section that `spmrepro pipeline scan` turns into
   results/data/<name>.npz. The figure each job feeds is named in its description.
 type: object
 additionalProperties: false

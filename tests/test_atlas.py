@@ -1,4 +1,4 @@
-"""The accuracy-cost atlas (issue 11): its measures on known inputs, and the quick pipeline end to end."""
+"""The accuracy-cost atlas: its measures on known inputs, and the quick pipeline end to end."""
 import csv
 import json
 import math
@@ -101,8 +101,8 @@ def test_recommendation_is_the_cheapest_below_threshold_and_the_sentence_uses_th
 def test_a_run_a_guard_stops_is_an_unstable_row(tmp_path):
     """A pulse run below xi_min clumps (the tensile instability) and the clumping guard stops it, exit 3.
     In the atlas that is an outcome, not a failure: its summary.json says "stopped" and the table records
-    the run as unstable with no error number. (The rule once failed the whole rebuild instead: a
-    configuration on the edge, cubic h = dx at xi = 1/2, clumped or grew depending on round-off.)"""
+    the run as unstable with no error number, so a configuration on the edge (cubic h = dx at xi = 1/2
+    clumps or grows depending on round-off) does not fail the whole rebuild."""
     from spmrepro.atlas.table import pulse_row
 
     out = tmp_path / "run"
@@ -130,7 +130,7 @@ def test_splice_replaces_only_the_marked_section(tmp_path):
 
 def test_bad_spec_is_one_line_exit_2(tmp_path):
     out = tmp_path / "linear.json"
-    proc = subprocess.run([SPMREPRO, "atlas", "linear", "--spec", '{"linear": {}}', "--output", str(out)],
+    proc = subprocess.run([SPMREPRO, "pipeline", "atlas", "linear", "--spec", '{"linear": {}}', "--output", str(out)],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
     assert "accuracy_cost" in proc.stderr and not out.exists()

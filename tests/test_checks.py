@@ -51,10 +51,12 @@ def only(entries):
     return [arg for e in entries for arg in ("--only", e["id"])]
 
 
-def test_check_passes_on_unperturbed_subset(small_reference):
+def test_check_passes_on_unperturbed_subset(small_reference, tmp_path):
     path, pick = small_reference
-    result = run(["check", "--reference", str(path), *only(pick)])
+    report = tmp_path / "report.json"
+    result = run(["check", "--reference", str(path), *only(pick), "--output", str(report)])
     assert result.exit_code == 0, result.output
+    assert json.loads(report.read_text()) == {"reference": str(path), "checked": 3, "misses": 0}
 
 
 def test_check_fails_listing_every_perturbed_number(small_reference, tmp_path):
@@ -64,7 +66,7 @@ def test_check_fails_listing_every_perturbed_number(small_reference, tmp_path):
     perturbed[2]["value"] += 1e-3
     path.write_text(json.dumps({"entries": perturbed}))
     report = tmp_path / "report.json"
-    result = run(["check", "--reference", str(path), "--report", str(report), *only(pick)])
+    result = run(["check", "--reference", str(path), "-o", str(report), *only(pick)])
     assert result.exit_code == 1
     misses = [line for line in result.output.splitlines() if line.startswith("MISS")]
     assert len(misses) == 2
@@ -93,6 +95,40 @@ def test_reference_update_refuses_without_data(tmp_path):
     result = run(["reference", "update", "--data-dir", str(tmp_path), "--output", str(tmp_path / "r.json")])
     assert result.exit_code == 2 and f"build them first: snakemake --cores 2 {tmp_path}/angle_xi1.npz" in result.output
     assert not (tmp_path / "r.json").exists()
+
+
+@pytest.fixture
+def claims_inputs(tmp_path, monkeypatch):
+    """One data file and the claims the table is built from (the errata rows: no scan needed), so the
+    test is about what `pipeline claims` writes where."""
+    from spmrepro.linear.scans import save_scan
+
+    data = tmp_path / "lines.npz"
+    save_scan(data, "lines", {}, {"x": np.zeros(1)})
+    rows = claims_module.errata_rows()
+    monkeypatch.setattr(claims_module, "build_claims", lambda scans: list(rows))
+    return data, rows
+
+
+def test_claims_writes_each_output_in_the_format_its_suffix_names(claims_inputs, tmp_path):
+    data, rows = claims_inputs
+    result = run(["pipeline", "claims", str(data), "-o", str(tmp_path / "t.md"), "--output", str(tmp_path / "t.json")])
+    assert result.exit_code == 0, result.output
+    assert json.loads((tmp_path / "t.json").read_text())["claims"] == rows
+    assert (tmp_path / "t.md").read_text().startswith("# Paper claims")
+    assert run(["pipeline", "claims", str(data), "-o", str(tmp_path / "only.json")]).exit_code == 0
+    assert (tmp_path / "only.json").is_file() and not (tmp_path / "only.md").exists()
+
+
+def test_claims_default_outputs_and_a_bad_suffix(claims_inputs, tmp_path, monkeypatch):
+    data, _ = claims_inputs
+    monkeypatch.chdir(tmp_path)
+    result = run(["pipeline", "claims", str(data), "-o", "claims.txt"])
+    assert result.exit_code == 2
+    assert result.stderr == "spmrepro: error: --output: claims.txt: the suffix says the format; use .md or .json\n"
+    assert not (tmp_path / "results").exists() and not (tmp_path / "claims.txt").exists()
+    assert run(["pipeline", "claims", str(data)]).exit_code == 0
+    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["claims.json", "claims.md"]
 
 
 def test_committed_claims_table_is_consistent():

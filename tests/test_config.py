@@ -83,7 +83,7 @@ def test_scan_cli_bad_config_one_line_no_output(tmp_path, config):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(_mutated(config, ("linear", "lines", "kernel"), "sinc")))
     out = tmp_path / "lines.npz"
-    result = CliRunner().invoke(cli, ["linear", "scan", "lines", "--config", str(bad), "--output", str(out)])
+    result = CliRunner().invoke(cli, ["pipeline", "scan", "lines", "--config", str(bad), "--output", str(out)])
     assert result.exit_code == 2
     assert result.output.strip().count("\n") == 0
     assert "linear.lines.kernel: 'sinc'" in result.output
@@ -101,13 +101,13 @@ def test_snakemake_rejects_bad_config_at_load_time(tmp_path, config):
 
 @pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o077, 0o600), (0o002, 0o664)], ids=["022", "077", "002"])
 def test_outputs_get_the_usual_mode(tmp_path, config, umask, mode):
-    """atomic_path's file gets 0666 minus the umask, written directly and through `linear scan`."""
+    """atomic_path's file gets 0666 minus the umask, written directly and through `pipeline scan`."""
     spec = {**config["linear"]["stability"], "kernels": ["cubic"], "h_over_dx": [1.2], "beta": [0.1], "n_grid": 8}
     old = os.umask(umask)
     try:
         with atomic_path(tmp_path / "plain.txt") as tmp:
             tmp.write_text("x")
-        result = CliRunner().invoke(cli, ["linear", "scan", "stability", "--spec", json.dumps(spec),
+        result = CliRunner().invoke(cli, ["pipeline", "scan", "stability", "--spec", json.dumps(spec),
                                           "--output", str(tmp_path / "stability.npz")])
     finally:
         os.umask(old)

@@ -39,7 +39,7 @@ def test_every_paper_figure_has_a_module():
 @pytest.mark.parametrize("number", LINEAR_FIGURES)
 def test_figure_writes_pdf_and_png(number, data, tmp_path):
     pdf, png = tmp_path / f"fig{number:02d}.pdf", tmp_path / f"fig{number:02d}.png"
-    result = CliRunner().invoke(cli, ["plot", str(number), str(data[KIND_OF[number]]), "-o", str(pdf), "-o", str(png)])
+    result = CliRunner().invoke(cli, ["pipeline", "plot", str(number), str(data[KIND_OF[number]]), "-o", str(pdf), "-o", str(png)])
     assert result.exit_code == 0, result.output
     assert pdf.read_bytes()[:5] == b"%PDF-" and png.read_bytes()[:4] == b"\x89PNG"
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted([pdf.name, png.name])
@@ -100,16 +100,16 @@ def test_fig12_says_it_is_fig5a(tmp_path):
 
 def test_wrong_data_kind_is_one_line_error(data, tmp_path):
     out = tmp_path / "fig05.png"
-    result = CliRunner().invoke(cli, ["plot", "5", str(data["angle"]), "-o", str(out)])
+    result = CliRunner().invoke(cli, ["pipeline", "plot", "5", str(data["angle"]), "-o", str(out)])
     assert result.exit_code == 2
     assert "fig05 needs data files of kind map; got angle" in result.output and result.output.count("\n") == 1
     assert not list(tmp_path.iterdir())
 
 
 def test_unknown_figure_and_format(data, tmp_path):
-    result = CliRunner().invoke(cli, ["plot", "13", str(data["map"]), "-o", str(tmp_path / "x.png")])
+    result = CliRunner().invoke(cli, ["pipeline", "plot", "13", str(data["map"]), "-o", str(tmp_path / "x.png")])
     assert result.exit_code == 2 and "no figure '13'" in result.output
-    result = CliRunner().invoke(cli, ["plot", "4", str(data["map"]), "-o", str(tmp_path / "x.jpg")])
+    result = CliRunner().invoke(cli, ["pipeline", "plot", "4", str(data["map"]), "-o", str(tmp_path / "x.jpg")])
     assert result.exit_code == 2 and "unsupported figure format '.jpg'" in result.output
     assert not list(tmp_path.iterdir())
 
@@ -122,6 +122,6 @@ def test_figures_never_call_the_solver(data, tmp_path, monkeypatch):
 
     monkeypatch.setattr(linear, "dispersion", forbidden)
     for number in LINEAR_FIGURES:
-        result = CliRunner().invoke(cli, ["plot", str(number), str(data[KIND_OF[number]]),
+        result = CliRunner().invoke(cli, ["pipeline", "plot", str(number), str(data[KIND_OF[number]]),
                                           "-o", str(tmp_path / f"f{number}.png")])
         assert result.exit_code == 0, result.output

@@ -52,11 +52,23 @@ def test_points_matches_point(tmp_path):
     ]
     path = tmp_path / "in.json"
     path.write_text(json.dumps(requests))
-    result = run(["linear", "points", "--input", str(path), "--json"])
+    result = run(["linear", "points", str(path), "--json"])
     assert result.exit_code == 0
     out = json.loads(result.output)
     assert len(out) == 3 and out[1]["formulation"] == "morris" and out[2]["norm"] == "dx2"
     assert out[0] == json.loads(run(POINT + ["--json"]).output)
+    from_stdin = CliRunner().invoke(cli, ["linear", "points", "-", "--json"], input=json.dumps(requests))
+    assert from_stdin.exit_code == 0 and json.loads(from_stdin.stdout) == out
+
+
+def test_points_prints_a_table_without_json(tmp_path):
+    path = tmp_path / "in.json"
+    path.write_text(json.dumps([{"kernel": "gaussian", "h_over_dx": 1.2, "beta": 0.1, "xi": 1, "kx": 0.4, "ky": 0}]))
+    result = run(["linear", "points", str(path)])
+    assert result.exit_code == 0
+    lines = result.stdout.splitlines()
+    assert lines[0] == "gaussian h/dx=1.2 beta=0.1 xi=1 k=(0.4, 0) pi/dx [standard, norm=sph]"
+    assert [line.split()[0] for line in lines[1:]] == ["fast", "slow"]
 
 
 @pytest.mark.parametrize("change,needle", [
@@ -90,19 +102,23 @@ def test_zero_wavevector_is_rejected():
 @pytest.mark.parametrize("content,needle", [
     ("[{\"kernel\": ", "not valid JSON"),
     ("{\"kernel\": \"cubic\"}", "JSON list"),
-    ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5}]", "input[0]: missing key 'ky'"),
+    ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5}]", "requests[0]: missing key 'ky'"),
     ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0, \"q\": 1}]", "unknown key 'q'"),
-    ("[{\"kernel\": \"nope\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0}]", "input[0]: kernel"),
+    ("[{\"kernel\": \"nope\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0}]", "requests[0]: kernel"),
     ("[{\"kernel\": \"cubic\", \"h_over_dx\": \"1\", \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0}]", "h_over_dx must be a number"),
 ])
 def test_bad_points_file(tmp_path, content, needle):
     path = tmp_path / "in.json"
     path.write_text(content)
-    result = CliRunner().invoke(cli, ["linear", "points", "--input", str(path), "--json"])
+    result = CliRunner().invoke(cli, ["linear", "points", str(path), "--json"])
     assert result.exit_code == 2 and needle in result.output
     assert len(result.output.strip().splitlines()) == 1
+    from_stdin = CliRunner().invoke(cli, ["linear", "points", "-", "--json"], input=content)
+    assert from_stdin.exit_code == 2 and needle in from_stdin.stderr
 
 
 def test_missing_points_file(tmp_path):
-    result = CliRunner().invoke(cli, ["linear", "points", "--input", str(tmp_path / "none.json")])
-    assert result.exit_code == 2 and "not found" in result.output
+    result = CliRunner().invoke(cli, ["linear", "points", str(tmp_path / "none.json")])
+    assert result.exit_code == 2 and result.stderr == f"spmrepro: error: REQUESTS.json: file not found: {tmp_path / 'none.json'}\n"
+    result = CliRunner().invoke(cli, ["linear", "points"])
+    assert result.exit_code == 2 and "Missing argument 'REQUESTS.json'" in result.stderr

@@ -82,13 +82,13 @@ def test_bad_job_is_input_error():
 
 def test_scan_cli_writes_file_and_rejects_bad_json(tmp_path):
     out = tmp_path / "m.npz"
-    result = CliRunner().invoke(cli, ["linear", "scan", "m", "--spec", json.dumps(MAP), "--output", str(out)])
+    result = CliRunner().invoke(cli, ["pipeline", "scan", "m", "--spec", json.dumps(MAP), "--output", str(out)])
     assert result.exit_code == 0, result.output
     assert load_scan(out).spec == MAP
     bad = tmp_path / "bad.npz"
-    result = CliRunner().invoke(cli, ["linear", "scan", "m", "--spec", "{kind: map", "--output", str(bad)])
+    result = CliRunner().invoke(cli, ["pipeline", "scan", "m", "--spec", "{kind: map", "--output", str(bad)])
     assert result.exit_code == 2 and "--spec: not valid JSON" in result.output and not bad.exists()
-    result = CliRunner().invoke(cli, ["linear", "scan", "m", "--spec", json.dumps({**MAP, "kernel": "foo"}),
+    result = CliRunner().invoke(cli, ["pipeline", "scan", "m", "--spec", json.dumps({**MAP, "kernel": "foo"}),
                                       "--output", str(bad)])
     assert result.exit_code == 2 and "linear.m.kernel: 'foo'" in result.output and not bad.exists()
 

@@ -44,6 +44,27 @@ def test_simulate_writes_snapshot_summary_checkpoint(tmp_path):
     assert (out / "checkpoint.npz").is_file()
 
 
+def test_simulate_prints_one_line_or_the_json_summary_and_writes_to_results_sim(tmp_path, monkeypatch):
+    """Without -o a run goes to results/sim/<scene name> below the working directory; stdout is one
+    readable line, or with --json the summary as one JSON object."""
+    monkeypatch.chdir(tmp_path)
+    scene = write_scene(tmp_path, SCENE)
+    result = simulate(scene)
+    assert result.exit_code == 0, result.output
+    run_dir = tmp_path / "results" / "sim" / "tiny-box"
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert (run_dir / "snapshot.npz").is_file()
+    assert result.stdout.startswith("tiny-box: 12 steps to t = ") and result.stdout.count("\n") == 1
+    assert result.stdout.endswith(" -> results/sim/tiny-box\n")
+    result = simulate(scene, "--json")
+    assert result.exit_code == 0, result.output
+    again = json.loads((run_dir / "summary.json").read_text())
+    assert json.loads(result.stdout) == {"output": "results/sim/tiny-box", "end": "max_steps", "steps": 12,
+                                         "t": again["t"], "e_total": again["last"]["e_total"],
+                                         "div_B_max": again["last"]["div_B_max"]}
+    assert again["t"] == summary["t"]
+
+
 def test_resume_continues_bit_for_bit(tmp_path):
     """Stopping at step 8 and resuming to 12 gives exactly the uninterrupted run."""
     straight = tmp_path / "straight"
@@ -140,7 +161,7 @@ def test_scene_plane_wave_and_beta_field():
     s = scene.state
     np.testing.assert_allclose(s.v[:, 0], 1e-3 * np.sin(2 * np.pi * s.x[:, 0]), rtol=0, atol=1e-15)
     assert np.all(s.v[:, 1] == 0)
-    # beta = 8 pi P / B^2 (Gaussian) with P = c^2 rho = 1: B = sqrt(80 pi) = 15.853 (spec §1)
+    # beta = 8 pi P / B^2 (Gaussian) with P = c^2 rho = 1: B = sqrt(80 pi) = 15.853 (physics §1)
     assert hl_to_gauss(s.b[0, 0] * 1.0) == pytest.approx(np.sqrt(80 * np.pi), rel=1e-12)
 
 

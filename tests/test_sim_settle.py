@@ -1,9 +1,12 @@
-"""Settled random particles (spec §10): deterministic file, rms density error < 1e-3, key checks.
+"""Settled random particles (physics §10): deterministic file, rms density error < 1e-3, key checks.
 
 One small glass (8 x 8 in a walled, y-periodic square box, so not tiled) is settled twice, on 1 and
-on 2 numba threads (~2000 steps each: slow). The key checks use a file of unsettled random positions with the right key.
+on 2 numba threads (~2000 steps each: slow), once into the default output and once into -o with --json.
+The key checks use a file of unsettled random positions with the right key.
 """
 import json
+import os
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -38,20 +41,31 @@ def write(path, cfg):
 
 @pytest.fixture(scope="module")
 def glass(tmp_path_factory):
-    """The same glass settled on 1 and on 2 threads: (scene file, [file_1thread, file_2threads])."""
+    """The same glass settled on 1 and on 2 threads: (scene file, [file_1thread, file_2threads]). The first
+    goes to settle's default output below the working directory, results/sim/<scene name>/settled.npz, and
+    prints one readable line; the second to -o, printing the JSON summary."""
     tmp = tmp_path_factory.mktemp("glass")
     scene = write(tmp / "glass.yaml", SCENE)
-    files = []
-    threads = numba.get_num_threads()
+    threads, cwd = numba.get_num_threads(), Path.cwd()
+    here = tmp / "here"
+    here.mkdir()
     try:
-        for n in (1, 2):
-            out = tmp / f"glass-{n}.npz"
-            result = invoke("settle", scene, "--output", out, "--threads", n, "--no-progress")
-            assert result.exit_code == 0, result.output
-            files.append(out)
+        os.chdir(here)
+        first = invoke("settle", scene, "--threads", 1, "--no-progress")
+        default = here / "results" / "sim" / "glass" / "settled.npz"
+        assert first.exit_code == 0, first.output
+        assert first.stdout.startswith("64 particles settled in ") and first.stdout.count("\n") == 1
+        assert first.stdout.endswith(" -> results/sim/glass/settled.npz\n") and default.with_suffix(".json").is_file()
+        second = tmp / "glass-2.npz"
+        result = invoke("settle", scene, "-o", second, "--threads", 2, "--no-progress", "--json")
+        assert result.exit_code == 0, result.output
+        summary = json.loads(result.stdout)
+        assert summary["output"] == str(second) and summary["particles"] == 64
+        assert summary["rms_density_error"] == json.loads(second.with_suffix(".json").read_text())["rms_density_error"]
     finally:
+        os.chdir(cwd)
         numba.set_num_threads(threads)
-    return scene, files
+    return scene, [default, second]
 
 
 @pytest.fixture(scope="module")
@@ -74,8 +88,8 @@ def test_settling_twice_on_one_and_two_threads_gives_the_same_bytes(glass):
 
 
 @pytest.mark.slow
-def test_settled_density_error_is_below_the_spec_target(glass):
-    """rms(rho/rho0 - 1) < 1e-3 (spec §10), recomputed by the engine for the run's own density."""
+def test_settled_density_error_is_below_1e_3(glass):
+    """rms(rho/rho0 - 1) < 1e-3 (physics §10), recomputed by the engine for the run's own density."""
     scene_file, (one, _) = glass
     side = json.loads(one.with_suffix(".json").read_text())
     assert side["rms_density_error"] < SETTLING["rms_tolerance"] and side["end"] in ("converged", "plateau")
@@ -122,7 +136,7 @@ def test_a_file_for_another_key_is_refused_with_the_command_that_makes_the_right
     scene = write(tmp_path / "other.yaml", cfg)
     result = invoke("simulate", scene, "-o", tmp_path / "out", "--particles", one)
     assert result.exit_code == 2 and result.stderr.count("\n") == 1
-    assert field in result.stderr and f"make the right file with: spmrepro settle {scene} --output {one}" in result.stderr
+    assert field in result.stderr and f"make the right file with: spmrepro settle {scene} -o {one}" in result.stderr
     assert not (tmp_path / "out").exists()
 
 
@@ -130,7 +144,7 @@ def test_set_reaches_settle_and_the_remake_command(tmp_path):
     scene = write(tmp_path / "s.yaml", SCENE)
     result = invoke("simulate", scene, "-o", tmp_path / "out", "--set", "particles.settled.seed=9")
     assert result.exit_code == 2
-    assert f"make it with: spmrepro settle {scene} --output FILE --set particles.settled.seed=9" in result.stderr
+    assert f"make it with: spmrepro settle {scene} -o FILE --set particles.settled.seed=9" in result.stderr
     result = invoke("settle", scene, "--output", tmp_path / "g.npz", "--set", "particles.settled.count=[0, 3]")
     assert result.exit_code == 2 and "particles.settled.count: counts must be positive" in result.stderr
     assert not (tmp_path / "g.npz").exists() and not (tmp_path / "g.json").exists()

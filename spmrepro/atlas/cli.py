@@ -1,4 +1,5 @@
-"""`spmrepro atlas ...`: the accuracy-cost atlas, one subcommand per pipeline step (workflow/rules/atlas.smk).
+"""`spmrepro pipeline atlas ...`: the accuracy-cost atlas, one subcommand per step of
+workflow/rules/atlas.smk (`snakemake --cores 2 accuracy_cost` runs them all).
 
 Every subcommand takes the config section `accuracy_cost` as JSON (--spec, what the pipeline passes),
 validated against spmrepro/config.schema.yaml.
@@ -38,12 +39,13 @@ _spec_option = click.option("--spec", required=True, help="The config section ac
 _output_option = click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="File to write.")
 
 
-@click.group("atlas", short_help="The accuracy-cost atlas: linear errors, engine costs, pulse runs, table, figure.")
+@click.group("atlas", short_help="The accuracy-cost atlas: linear errors, engine costs, table, figure.")
 def atlas():
-    """The accuracy-cost atlas (issue 11): what each gain in accuracy costs in time."""
+    """The accuracy-cost atlas: what each gain in accuracy costs in time. The steps of
+    `snakemake --cores 2 accuracy_cost`; the pulse runs in between are `spmrepro simulate`."""
 
 
-@atlas.command("linear")
+@atlas.command("linear", short_help="Worst linear phase errors of every kernel, h, xi, beta.")
 @_spec_option
 @_output_option
 def linear_command(spec, output):
@@ -54,9 +56,10 @@ def linear_command(spec, output):
     click.echo(f"wrote {output}", err=True)
 
 
-@atlas.command("probe")
+@atlas.command("probe", short_help="The engine's measured cost of every kernel and h.")
 @_spec_option
-@click.option("--stress", required=True, type=click.Choice(["central", "artificial", "riemann"]))
+@click.option("--stress", required=True, type=click.Choice(["central", "artificial", "riemann"]),
+              help="The engine's stress to time.")
 @_output_option
 def probe_command(spec, stress, output):
     """Measured neighbours and seconds per particle-step of every (kernel, h) of accuracy_cost.probe (1 thread)."""
@@ -70,9 +73,11 @@ def probe_command(spec, stress, output):
     click.echo(f"wrote {output}", err=True)
 
 
-@atlas.command("table")
-@click.option("--linear", "linear_file", required=True, type=click.Path(dir_okay=False, exists=True))
-@click.option("--probe", "probe_files", multiple=True, type=click.Path(dir_okay=False, exists=True))
+@atlas.command("table", short_help="Join errors, costs and pulse runs into one table.")
+@click.option("--linear", "linear_file", required=True, type=click.Path(dir_okay=False, exists=True),
+              help="The linear errors (`atlas linear`'s output).")
+@click.option("--probe", "probe_files", multiple=True, type=click.Path(dir_okay=False, exists=True),
+              help="A probe's costs (`atlas probe`'s output; repeatable).")
 @click.option("--run", "runs", multiple=True, nargs=2, type=click.Path(exists=True),
               help="A pulse run: its directory (summary.json, and snapshot.npz if it finished) and its benchmark file.")
 @_output_option
@@ -87,10 +92,11 @@ def table_command(linear_file, probe_files, runs, output):
     click.echo(f"wrote {output}", err=True)
 
 
-@atlas.command("plot")
+@atlas.command("plot", short_help="Draw the accuracy-cost figure from the table.")
 @click.argument("table", type=click.Path(dir_okay=False, exists=True))
 @_spec_option
-@click.option("--output", "-o", "outputs", multiple=True, required=True, type=click.Path(dir_okay=False))
+@click.option("--output", "-o", "outputs", multiple=True, required=True, type=click.Path(dir_okay=False),
+              help="Figure file to write (.png or .pdf); repeat for several formats.")
 def plot_command(table, spec, outputs):
     """Draw accuracy_cost.png (and/or .pdf) from the table."""
     from .figure import draw
@@ -100,7 +106,7 @@ def plot_command(table, spec, outputs):
     click.echo(f"wrote {', '.join(outputs)}", err=True)
 
 
-@atlas.command("report")
+@atlas.command("report", short_help="Write the README section from the table.")
 @click.argument("table", type=click.Path(dir_okay=False, exists=True))
 @_spec_option
 @_output_option

@@ -1,7 +1,7 @@
 """Paper-claims rows for the particle experiments (paper §5.1-5.3, §6.1; Figs 8-11), in the form of
 spmrepro.checks.claims (`row`: the `ours` text is formatted from `values`, so every number it states is one).
 
-Every number comes from the figure-data files of `spmrepro analyse` (their `measures`), never recomputed.
+Every number comes from the figure-data files of `spmrepro pipeline analyse` (their `measures`), never recomputed.
 The paper gives figures only, so each statement's words are translated into a test once, before looking
 at our numbers (the dictionary of claims.py, plus spec §12.9-12.12 for the experiments):
   pulse "agrees quite well": peak within 0.01 of x = c t, height within 5 % (spec §12.9), relative L1 <= 10 %;

@@ -1,4 +1,4 @@
-"""`spmrepro analyse EXPERIMENT SNAPSHOT...`: reduce the runs of one experiment to its figure-data file."""
+"""`spmrepro pipeline analyse EXPERIMENT SNAPSHOT...`: reduce the runs of one experiment to its figure-data file."""
 from __future__ import annotations
 
 import click
@@ -6,8 +6,9 @@ import click
 from . import EXPERIMENTS, experiment_module
 
 
-@click.command("analyse", short_help="Reduce an experiment's snapshots to figure data.")
-@click.argument("experiment", metavar=f"[{'|'.join(EXPERIMENTS)}]")
+@click.command("analyse", short_help="Reduce an experiment's snapshots to figure data.",
+               epilog=f"EXPERIMENT is one of {', '.join(EXPERIMENTS)}.")
+@click.argument("experiment", metavar="EXPERIMENT")
 @click.argument("snapshots", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="The .npz figure-data file to write.")
 def analyse_command(experiment, snapshots, output):

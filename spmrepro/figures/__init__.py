@@ -1,7 +1,7 @@
 """Figures: one small module per paper figure, each a `plot(scans) -> matplotlib Figure`.
 
 Figures read data files (`spmrepro.linear.scans.load_scan`) only; they never call the solver or run the engine.
-Figs 8-11 read the figure data of `spmrepro analyse` (spmrepro.experiments).
+Figs 8-11 read the figure data of `spmrepro pipeline analyse` (spmrepro.experiments).
 """
 from __future__ import annotations
 

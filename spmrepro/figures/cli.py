@@ -1,5 +1,5 @@
-"""CLI for figures: `spmrepro plot` draws one figure from data files (what the pipeline's rules call);
-`spmrepro figure N` asks snakemake to rebuild figure N and only what it needs."""
+"""CLI for figures: `spmrepro figure N` asks snakemake to rebuild figure N and only what it needs;
+`spmrepro pipeline plot` draws one figure from its data files (what the pipeline's figure rule runs)."""
 from __future__ import annotations
 
 import subprocess
@@ -25,7 +25,8 @@ def _figure_number(value: str) -> int:
 @click.option("--output", "-o", "outputs", multiple=True, required=True, type=click.Path(dir_okay=False),
               help="Figure file to write (.pdf, .png or .svg); repeat for several formats.")
 def plot_command(number, data, outputs):
-    """Draw paper figure NUMBER from the DATA files (results/data/*.npz) into each --output."""
+    """Draw paper figure NUMBER (e.g. 5 or fig05) from its DATA files (results/data/*.npz) into each
+    --output; the format follows each file's suffix."""
     from ..linear.scans import load_scan
     from . import style
 
@@ -36,20 +37,23 @@ def plot_command(number, data, outputs):
 
 
 def repository_root() -> Path:
-    """The directory holding the top-level Snakefile: the working directory or one of its parents,
-    else the checkout this package is installed from."""
-    for folder in (Path.cwd(), *Path.cwd().parents, Path(__file__).resolve().parents[2]):
+    """The spmrepro checkout the working directory is in: the nearest of it and its parents that holds a
+    Snakefile. Never the checkout the package was installed from: a rebuild happens where the user is."""
+    for folder in (Path.cwd(), *Path.cwd().parents):
         if (folder / "Snakefile").is_file():
             return folder
-    raise InputError("figure: no Snakefile found in the working directory, its parents, or the package checkout")
+    raise InputError(f"figure: not inside a spmrepro checkout (no Snakefile in {Path.cwd()} or its parents); "
+                     "cd into the checkout first")
 
 
 @click.command("figure", context_settings={"ignore_unknown_options": True})
 @click.argument("number")
-@click.option("--cores", default=2, show_default=True, type=click.IntRange(min=1), help="Cores for snakemake.")
+@click.option("--cores", default=2, show_default=True, type=click.IntRange(min=1), metavar="C",
+              help="Cores snakemake may use.")
 @click.argument("snakemake_args", nargs=-1, type=click.UNPROCESSED)
 def figure_command(number, cores, snakemake_args):
-    """Rebuild paper figure NUMBER (e.g. 5 or fig05) and only what it needs, via snakemake.
+    """Rebuild paper figure NUMBER (e.g. 5 or fig05) and only what it needs, with snakemake, in the
+    spmrepro checkout the working directory is in.
 
     Extra arguments go to snakemake, e.g. `spmrepro figure 5 --configfile config/quick.yaml`.
     """

@@ -1,12 +1,13 @@
 """`spmrepro linear`: the dispersion solver at single wavevectors, for people and for other tools.
 
-Contract (kept stable): `linear point ... --json` prints one JSON object, `linear points --input F --json`
-a JSON list in input order. kx, ky are in units of pi/Delta x; units rho0 = 1, c = 1, B0 along x.
+`linear point ... --json` prints one JSON object, `linear points REQUESTS.json --json` a JSON list in the
+order of the requests. kx, ky are in units of pi/Delta x; units rho0 = 1, c = 1, B0 along x (physics §1).
 """
 from __future__ import annotations
 
 import json
 import math
+import sys
 from collections import defaultdict
 
 import click
@@ -99,16 +100,17 @@ def linear():
 
 
 @linear.command()
-@click.option("--kernel", required=True, help="gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4")
-@click.option("--h-over-dx", "h_over_dx", type=float, required=True, help="smoothing length h/dx (> 0)")
-@click.option("--beta", type=float, required=True, help="plasma beta 8 pi P0/B0^2 (> 0)")
-@click.option("--xi", type=float, required=True, help="size of the divergence correction, 0 <= xi <= 1")
-@click.option("--kx", type=float, required=True, help="k_x in units of pi/dx, |kx| <= 1")
-@click.option("--ky", type=float, required=True, help="k_y in units of pi/dx, |ky| <= 1")
-@click.option("--formulation", type=click.Choice(FORMULATIONS), default="standard", show_default=True)
+@click.option("--kernel", required=True, help="gaussian, truncated-gaussian, cubic, quintic, wendland-c2 or wendland-c4.")
+@click.option("--h-over-dx", "h_over_dx", type=float, required=True, help="Smoothing length h/dx (> 0).")
+@click.option("--beta", type=float, required=True, help="Plasma beta 8 pi P0/B0^2 (> 0).")
+@click.option("--xi", type=float, required=True, help="Size of the divergence correction, 0 <= xi <= 1.")
+@click.option("--kx", type=float, required=True, help="k_x in units of pi/dx, |kx| <= 1.")
+@click.option("--ky", type=float, required=True, help="k_y in units of pi/dx, |ky| <= 1.")
+@click.option("--formulation", type=click.Choice(FORMULATIONS), default="standard", show_default=True,
+              help="The matrix of eq 20 (standard SPMHD and GSPM) or of eq 36 (Morris).")
 @click.option("--norm", type=click.Choice(NORMS), default="sph", show_default=True,
-              help="m0/rho0 = 1/sum W (sph) or dx^2 (dx2)")
-@click.option("--json", "as_json", is_flag=True, help="print one JSON object")
+              help="m0/rho0 = 1/sum W (sph) or dx^2 (dx2).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def point(as_json, **options):
     """Both modes at one wavevector."""
     result = solve_requests([_checked_request(options, "options")])[0]
@@ -118,22 +120,30 @@ def point(as_json, **options):
         _print_table([result])
 
 
-@linear.command(short_help="Both modes at many wavevectors from a JSON file, one process.")
-@click.option("--input", "input_path", type=click.Path(dir_okay=False), required=True,
-              help="JSON list of objects with the keys of `linear point`")
-@click.option("--json", "as_json", is_flag=True, help="print the JSON list of results")
-def points(input_path, as_json):
-    """Both modes at many wavevectors, read from a JSON file, in one process."""
+@linear.command(short_help="Both modes at many wavevectors from a JSON file, in one process.")
+@click.argument("requests_path", metavar="REQUESTS.json")
+@click.option("--json", "as_json", is_flag=True, help="Print the JSON list of results.")
+def points(requests_path, as_json):
+    """Both modes at many wavevectors, in one process.
+
+    REQUESTS.json holds a JSON list of objects with the keys of `linear point` (kernel, h_over_dx, beta,
+    xi, kx, ky and optionally formulation, norm); `-` reads the list from stdin."""
+    label = "stdin" if requests_path == "-" else requests_path
     try:
-        with open(input_path, encoding="utf-8") as handle:
-            raw = json.load(handle)
+        if requests_path == "-":
+            raw = json.load(sys.stdin)
+        else:
+            with open(requests_path, encoding="utf-8") as handle:
+                raw = json.load(handle)
     except FileNotFoundError:
-        raise InputError(f"input: file not found: {input_path}") from None
+        raise InputError(f"REQUESTS.json: file not found: {requests_path}") from None
+    except IsADirectoryError:
+        raise InputError(f"REQUESTS.json: {requests_path} is a directory") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise InputError(f"input: {input_path} is not valid JSON ({err})") from None
+        raise InputError(f"REQUESTS.json: {label} is not valid JSON ({err})") from None
     if not isinstance(raw, list):
-        raise InputError(f"input: {input_path} must hold a JSON list of objects, got {type(raw).__name__}")
-    results = solve_requests([_checked_request(item, f"input[{i}]") for i, item in enumerate(raw)])
+        raise InputError(f"REQUESTS.json: {label} must hold a JSON list of objects, got {type(raw).__name__}")
+    results = solve_requests([_checked_request(item, f"requests[{i}]") for i, item in enumerate(raw)])
     if as_json:
         click.echo(json.dumps(results))
     else:

@@ -9,9 +9,11 @@ from pathlib import Path
 
 import click
 
+from ..errors import InputError
 from .engine import GuardError
 from .guards import xi_warning
 from .run import CHECKPOINT, checkpoint_matches, prepare_output, resume_key, run_scene
+from .scene import _name as scene_name
 from .scene import apply_overrides, build_scene, read_scene_yaml, settled_spec
 
 GUARD_EXIT = 3
@@ -19,22 +21,41 @@ GUARD_EXIT = 3
 _set_option = click.option(
     "--set", "overrides", multiple=True, metavar="KEY=VALUE",
     help="Override a scene key, e.g. --set physics.xi=0.5 (value parsed as YAML; repeatable).")
-_threads_option = click.option("--threads", type=click.IntRange(min=1), default=None, help="numba threads [all cores].")
+
+
+def _check_threads(ctx, param, value):
+    """--threads N for 1 <= N <= the threads numba can use here (NUMBA_NUM_THREADS, by default the cores),
+    refused before anything compiles."""
+    if value is None:
+        return None
+    import numba
+
+    most = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= value <= most:
+        raise InputError(f"--threads: {value} is not in 1..{most}, the threads numba can use here "
+                         f"(NUMBA_NUM_THREADS={most})")
+    return value
+
+
+threads_option = click.option("--threads", type=int, default=None, callback=_check_threads, metavar="N",
+                              help="Number of numba threads, 1 to the cores numba can use [all of them].")
 _progress_option = click.option("--progress/--no-progress", default=None,
                                 help="Progress bar [on when stderr is a terminal; otherwise a log line every ~10 s].")
+_json_option = click.option("--json", "as_json", is_flag=True,
+                            help="Print the JSON summary on stdout instead of one readable line.")
 
 
 def _set_threads(threads):
     import numba
 
     if threads is not None:
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+        numba.set_num_threads(threads)
     return numba.get_num_threads()
 
 
 def _settle_command(scene_file, output, overrides) -> str:
     """The command that writes the settled positions this scene (with these overrides) needs."""
-    words = ["spmrepro", "settle", str(scene_file), "--output", str(output or "FILE")]
+    words = ["spmrepro", "settle", str(scene_file), "-o", str(output or "FILE")]
     for assignment in overrides:
         words += ["--set", assignment]
     return shlex.join(words)
@@ -53,10 +74,11 @@ def _settle_command(scene_file, output, overrides) -> str:
 @click.option("--resume-if-unchanged", is_flag=True,
               help="Continue from OUTPUT/checkpoint.npz if a run of the same scene, initial state and engine "
                    "source wrote it, else start afresh (the pipeline's rerun of a killed job).")
-@_threads_option
+@threads_option
 @_progress_option
 @_set_option
-def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads, progress, overrides):
+@_json_option
+def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads, progress, overrides, as_json):
     """Run SCENE.yaml to its end; write snapshot.npz, summary.json, status.json and checkpoints.
 
     Exit 0 when finished; 2 on bad input (one line naming the key or file, nothing written); 3 when a guard
@@ -85,22 +107,30 @@ def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads
         click.echo(f"spmrepro: simulation stopped: {err}", err=True)
         sys.exit(GUARD_EXIT)
     last = summary["last"]
-    click.echo(json.dumps({"output": str(output), "end": summary["end"], "steps": summary["steps"], "t": summary["t"],
-                           "e_total": last["e_total"], "div_B_max": last["div_B_max"]}))
+    if as_json:
+        click.echo(json.dumps({"output": str(output), "end": summary["end"], "steps": summary["steps"],
+                               "t": summary["t"], "e_total": last["e_total"], "div_B_max": last["div_B_max"]}))
+    else:
+        click.echo(f"{scene.name}: {summary['steps']} steps to t = {summary['t']:.6g} (end: {summary['end']}), "
+                   f"E_total = {last['e_total']:.6g}, max h|div B|/|B| = {last['div_B_max']:.3g} -> {output}")
 
 
 @click.command("settle")
 @click.argument("scene_file", metavar="SCENE.yaml", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help="Positions file (.npz); its diagnostics also go to the same name with suffix .json.")
-@_threads_option
+@click.option("--output", "-o", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Positions file (.npz) [results/sim/<scene name>/settled.npz]; its diagnostics go beside it, "
+                   "same name with suffix .json.")
+@threads_option
 @_progress_option
 @_set_option
-def settle_command(scene_file, output, threads, progress, overrides):
-    """Relax random particles into the settled distribution a particles.settled scene needs (spec §10)."""
+@_json_option
+def settle_command(scene_file, output, threads, progress, overrides, as_json):
+    """Relax random particles into the settled distribution a scene with particles.settled needs
+    (physics §10); pass the file to `spmrepro simulate --particles`."""
     from .settle import settle, write_settled
 
     cfg = apply_overrides(read_scene_yaml(scene_file), overrides)
+    output = output or Path("results") / "sim" / scene_name(cfg) / "settled.npz"
     prepare_output(output.parent)
     n_threads = _set_threads(threads)
     start, cpu = time.perf_counter(), time.process_time()
@@ -110,5 +140,10 @@ def settle_command(scene_file, output, threads, progress, overrides):
         click.echo(f"spmrepro: settling stopped: {err}", err=True)
         sys.exit(GUARD_EXIT)
     summary = write_settled(output, x, diagnostics, time.perf_counter() - start, time.process_time() - cpu, n_threads)
-    click.echo(json.dumps({"output": str(output), **{k: summary[k] for k in
-                                                      ("particles", "end", "steps", "rms_density_error", "max_speed")}}))
+    if as_json:
+        click.echo(json.dumps({"output": str(output), **{k: summary[k] for k in
+                                                          ("particles", "end", "steps", "rms_density_error", "max_speed")}}))
+    else:
+        click.echo(f"{summary['particles']} particles settled in {summary['steps']} steps (end: {summary['end']}), "
+                   f"rms(rho/rho0 - 1) = {summary['rms_density_error']:.3g}, max |v| = {summary['max_speed']:.3g} "
+                   f"-> {output}")

@@ -1,4 +1,4 @@
-"""The stress suite (issue 10): hard cases and bad input, each recorded for the README's Reliability section.
+"""The stress suite: hard cases and bad input, each recorded for the README's Reliability section.
 
 Markers: `stress_quick` (in the default `pytest` run, CI) and `stress_full` (the slow rest; deselected unless
 the -m expression names it):
@@ -7,8 +7,8 @@ the -m expression names it):
     SPMREPRO_RELIABILITY=README.md .venv/bin/python -m pytest tests/stress -m 'stress_quick or stress_full'
                                                   # ... and rewrite the README's Reliability section from it
 
-Every case calls `record(item, outcome)` with its class (the numbered items of issue 10) and what the
-command gave; at the end of the session the table of cases is written if SPMREPRO_RELIABILITY names a file.
+Every case calls `record(item, outcome)` with its class (the numbered CLASSES below) and what the
+command gave; at the end of the test run the table of cases is written if SPMREPRO_RELIABILITY names a file.
 """
 from __future__ import annotations
 
@@ -38,6 +38,7 @@ CLASSES = {
     11: "xi below xi_min: tensile instability",
     12: "huge pressure contrast; collapsing time step",
     13: "stress sweep: linear and particle hard cases",
+    14: "an option out of range (--threads)",
 }
 RECORDS: list[dict] = []
 

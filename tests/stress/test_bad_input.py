@@ -1,5 +1,5 @@
-"""Items 1-6 of issue 10: bad scenes, outputs and checkpoints end in one line naming the key or file, exit 2,
-no traceback, nothing written, nothing lost."""
+"""Classes 1-6 and 14 of the stress suite: bad scenes, outputs, checkpoints and options end in one line
+naming the key, file or option, exit 2, no traceback, nothing written, nothing lost."""
 import os
 import shutil
 from pathlib import Path
@@ -258,3 +258,17 @@ def test_damaged_checkpoint_with_resume_if_unchanged_starts_afresh(tmp_path, rec
     outcome = simulate(path, "-o", target, "--resume-if-unchanged")
     record(6, outcome, "--resume-if-unchanged with a truncated checkpoint", "exit 0: started afresh")
     assert outcome.exit_code == 0, outcome.stderr
+
+
+# -- 14: an option out of range, refused before anything is computed --------------------------------------
+@pytest.mark.parametrize("command", ["simulate", "settle"])
+@pytest.mark.parametrize("threads", [0, 999])
+def test_threads_out_of_range(tmp_path, record, command, threads):
+    import numba
+
+    cfg = scene(particles={"settled": {"count": [8, 8], "seed": 7}}) if command == "settle" else TINY
+    path = write(tmp_path, cfg)
+    before = tree(tmp_path)
+    outcome = spmrepro(command, path, "-o", tmp_path / "out", "--no-progress", "--threads", threads)
+    record(14, outcome, f"{command} --threads {threads}")
+    assert_bad_input(outcome, rf"--threads: {threads} is not in 1\.\.{numba.config.NUMBA_NUM_THREADS}", before, tmp_path)

@@ -1,4 +1,4 @@
-# The accuracy-cost atlas (issue 11): `snakemake --cores 2 accuracy_cost`. Not part of rule `all`: its
+# The accuracy-cost atlas: `snakemake --cores 2 accuracy_cost`. Not part of rule `all`: its
 # table holds this machine's timings, so a default rebuild never rewrites the committed atlas files.
 #
 #   atlas_linear   <results>/atlas/linear.json            worst phase errors (spmrepro/atlas/linear.py)
@@ -33,7 +33,7 @@ rule atlas_linear:
     benchmark:
         results_path("benchmarks/atlas_linear/linear.tsv")
     shell:
-        "spmrepro atlas linear --spec {params.spec:q} --output {output} 2> {log}"
+        "spmrepro pipeline atlas linear --spec {params.spec:q} --output {output} 2> {log}"
 
 
 rule atlas_probe:
@@ -53,7 +53,7 @@ rule atlas_probe:
     benchmark:
         results_path("benchmarks/atlas_probe/{stress}.tsv")
     shell:
-        "spmrepro atlas probe --spec {params.spec:q} --stress {wildcards.stress} --output {output} 2> {log}"
+        "spmrepro pipeline atlas probe --spec {params.spec:q} --stress {wildcards.stress} --output {output} 2> {log}"
 
 
 rule atlas_pulse:
@@ -99,7 +99,7 @@ rule atlas_table:
     log:
         results_path("logs/atlas_table.log"),
     shell:
-        "spmrepro atlas table --linear {input.linear} {params.options} --output {output} 2> {log}"
+        "spmrepro pipeline atlas table --linear {input.linear} {params.options} --output {output} 2> {log}"
 
 
 rule atlas_figure:
@@ -115,7 +115,7 @@ rule atlas_figure:
     log:
         results_path("logs/atlas_figure.log"),
     shell:
-        "spmrepro atlas plot {input.table} --spec {params.spec:q} --output {output} 2> {log}"
+        "spmrepro pipeline atlas plot {input.table} --spec {params.spec:q} --output {output} 2> {log}"
 
 
 rule atlas_report:
@@ -132,7 +132,7 @@ rule atlas_report:
     log:
         results_path("logs/atlas_report.log"),
     shell:
-        "spmrepro atlas report {input.table} --spec {params.spec:q} --output {output} {params.readme} 2> {log}"
+        "spmrepro pipeline atlas report {input.table} --spec {params.spec:q} --output {output} {params.readme} 2> {log}"
 
 
 rule accuracy_cost:

@@ -19,7 +19,7 @@ rule claims:
     conda:
         ENV
     shell:
-        "spmrepro claims {input.data} --markdown {output.md} --json {output.json} 2> {log}"
+        "spmrepro pipeline claims {input.data} --output {output.md} --output {output.json} 2> {log}"
 
 
 rule reference_check:
@@ -38,4 +38,4 @@ rule reference_check:
     conda:
         ENV
     shell:
-        "spmrepro check --reference {input.reference} {EXPERIMENT_CHECK_OPTIONS} --report {output} 2> {log}"
+        "spmrepro check --reference {input.reference} {EXPERIMENT_CHECK_OPTIONS} --output {output} 2> {log}"

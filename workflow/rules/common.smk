@@ -39,8 +39,8 @@ os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PAT
 # The same bits on every machine: numpy picks its SIMD kernels at import by the CPU, and they round
 # differently in the last bit (AVX2 tanh against the baseline one; the AVX-512 kernels moved fig07.png's
 # axis edge by a pixel). Jobs run with every dispatched target switched off, so they compute with the
-# baseline kernels, the same machine code on any CPU of the architecture (docs/as-built.md, "Session 12,
-# changed"; tests/test_pipeline.py::test_jobs_run_numpys_baseline_kernels). A value the user sets is kept.
+# baseline kernels, the same machine code on any CPU of the architecture
+# (tests/test_pipeline.py::test_jobs_run_numpys_baseline_kernels). A value the user sets is kept.
 # numpy's dispatched targets, from its public build report: those found and not found on this CPU (an empty
 # list is left out), e.g. X86_V3 X86_V4 AVX512_ICL AVX512_SPR on x86-64.
 _NUMPY_SIMD = numpy.show_config(mode="dicts")["SIMD Extensions"]
@@ -83,7 +83,7 @@ def code(*modules):
 
 RUN_CODE = ["cli.py", "config.py"]
 SOLVER_CODE = ["kernels.py", "linear/__init__.py", "linear/lattice.py", "linear/dispersion.py"]
-SCAN_CODE = code(*RUN_CODE, *SOLVER_CODE, "config.schema.yaml", "linear/cli.py", "linear/scans.py")
+SCAN_CODE = code(*RUN_CODE, *SOLVER_CODE, "config.schema.yaml", "linear/scans.py")
 CLAIMS_CODE = code(*RUN_CODE, "checks/cli.py", "checks/claims.py", "linear/scans.py", "linear/errata.py")
 REFERENCE_CODE = code(*RUN_CODE, *SOLVER_CODE, "checks/cli.py", "checks/reference.py", "linear/scans.py")
 

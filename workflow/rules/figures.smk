@@ -23,7 +23,7 @@ rule figure:
     conda:
         ENV
     shell:
-        "spmrepro plot {wildcards.fig} {input.data} --output {output.pdf} --output {output.png} 2> {log}"
+        "spmrepro pipeline plot {wildcards.fig} {input.data} --output {output.pdf} --output {output.png} 2> {log}"
 
 
 # One target rule per figure (fig01 ... fig12), as `spmrepro figure N` asks for them.

@@ -21,4 +21,4 @@ rule linear_scan:
     conda:
         ENV
     shell:
-        "spmrepro linear scan {wildcards.job} --spec {params.spec:q} --output {output} 2> {log}"
+        "spmrepro pipeline scan {wildcards.job} --spec {params.spec:q} --output {output} 2> {log}"

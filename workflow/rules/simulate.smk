@@ -7,7 +7,7 @@
 #             particles.settled only; shared by every run of that kernel)
 #   simulate  <results>/sim/<experiment>/<run>/snapshot.npz     (`spmrepro simulate --set ...`; a rerun after
 #             a killed job resumes from <run>/checkpoint.npz when the scene is unchanged)
-#   analyse   <results>/data/<experiment>.npz                   (`spmrepro analyse`: exact solutions, measures)
+#   analyse   <results>/data/<experiment>.npz                   (`spmrepro pipeline analyse`: exact solutions, measures)
 # The figure rule (figures.smk) draws Figs 8-11 from those data files like any other figure.
 import yaml
 
@@ -18,8 +18,8 @@ EXPERIMENT_CODE = code(*EXPERIMENT_READ_CODE, "checks/experiment_claims.py")
 EXPERIMENTS = list(config.get("simulate", {}))
 EXPERIMENTS_REFERENCE_FILE = "results/reference/experiments.json"
 EXPERIMENT_REFERENCE_CODE = code(*EXPERIMENT_READ_CODE, "checks/experiment_reference.py")
-# Checked against the stored values once there are any (`spmrepro reference update-experiments` writes them);
-# before that, the reference check covers the linear numbers only.
+# Checked against the stored values if there are any (`spmrepro reference update-experiments` writes them);
+# without them, the reference check covers the linear numbers only.
 EXPERIMENTS_CHECKED = EXPERIMENTS if Path(EXPERIMENTS_REFERENCE_FILE).is_file() else []
 EXPERIMENT_CHECK_OPTIONS = " ".join(
     [f"--experiments-reference {EXPERIMENTS_REFERENCE_FILE}"] * bool(EXPERIMENTS_CHECKED)
@@ -232,4 +232,4 @@ rule analyse:
     conda:
         ENV
     shell:
-        "spmrepro analyse {wildcards.experiment} {input.snapshots} --output {output} 2> {log}"
+        "spmrepro pipeline analyse {wildcards.experiment} {input.snapshots} --output {output} 2> {log}"
