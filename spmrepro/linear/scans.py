@@ -33,7 +33,7 @@ FIELDS = ("omega2", "phase_velocity", "exact_phase_velocity", "ratio", "stable",
 
 
 def _solve(kernel, h_over_dx, beta, xi, kx, ky, spec, grid=False):
-    from . import dispersion  # the lead's solver; imported late so `spmrepro --help` stays light
+    from . import dispersion  # imported late so `spmrepro -h` stays light
 
     return dispersion(kernel, h_over_dx, beta, xi, np.asarray(kx, float), np.asarray(ky, float),
                       formulation=spec.get("formulation", "standard"), norm=spec.get("norm", "sph"), grid=grid)
