@@ -38,6 +38,7 @@ CLASSES = {
     11: "xi below xi_min: tensile instability",
     12: "huge pressure contrast; collapsing time step",
     13: "stress sweep: linear and particle hard cases",
+    14: "an option out of range (--threads)",
 }
 RECORDS: list[dict] = []
 
