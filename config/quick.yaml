@@ -16,7 +16,6 @@ simulate:                 # every experiment's physics, at CI resolution
   hydrostatic: {set: {particles.settled.count: [100, 12], run.t_end: 3.0}}
   blast_wave: {set: {particles.lattice: [64, 64]}}
 accuracy_cost:            # the atlas's code path at CI size
-  readme: null
   linear: {kernels: [cubic, quintic], h_over_dx: [1.2], n_k: 12, n_theta: 18}
   probe: {kernels: [cubic, quintic], h_over_dx: [1.2], stress: [central], lattice: 16, steps: 3, repeats: 1}
   pulse:

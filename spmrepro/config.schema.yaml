@@ -38,14 +38,11 @@ properties:
     description: >
       The accuracy-cost atlas (workflow/rules/atlas.smk, spmrepro/atlas/): the linear phase errors of
       every (kernel, h, xi, beta), the engine's measured cost per (kernel, h, stress), the fixed-width pulse
-      runs at several resolutions, and the generated table, figure and README section.
+      runs at several resolutions, and the generated table, figure and page (results/accuracy_cost.md).
     type: object
     additionalProperties: false
     required: [linear, probe, pulse, report]
     properties:
-      readme:
-        description: The README whose accuracy-cost section the report rewrites (null or absent - only the .md file).
-        type: [string, "null"]
       linear:
         type: object
         additionalProperties: false
@@ -107,7 +104,7 @@ properties:
         properties:
           threshold: {description: "the phase (and pulse L1) error a recommendation must stay below", $ref: "#/$defs/positive"}
           comparisons:
-            description: Pairs of linear configurations the README compares in a sentence (numbers from the table).
+            description: Pairs of linear configurations the page compares in a sentence (numbers from the table).
             type: array
             items:
               type: object

@@ -11,7 +11,7 @@ from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, snakema
 from spmrepro.atlas.linear import lattice_neighbours, worst_errors
 from spmrepro.atlas.pareto import pareto_front
 from spmrepro.atlas.pulse import convergence_order, pulse_runs, relative_l1, run_overrides
-from spmrepro.atlas.report import BEGIN, END, comparison_sentence, recommendation_table, splice
+from spmrepro.atlas.report import BEGIN, END, comparison_sentence, recommendation_table
 from spmrepro.experiments.isolated_wave import exact_velocity
 from spmrepro.experiments.snapshot import Snapshot
 
@@ -119,13 +119,6 @@ def test_a_run_a_guard_stops_is_an_unstable_row(tmp_path):
     assert row["unstable"] is True and row["value"] is None
     assert row["steps"] == summary["steps"] > 0 and row["xi"] == 0.3 and row["seconds_per_particle_step"] is None
     assert row["wall_seconds"] == 12.5
-
-
-def test_splice_replaces_only_the_marked_section(tmp_path):
-    readme = tmp_path / "README.md"
-    readme.write_text(f"intro\n{BEGIN}\nold\n{END}\noutro\n")
-    splice(readme, f"{BEGIN}\nnew\n{END}\n")
-    assert readme.read_text() == f"intro\n{BEGIN}\nnew\n{END}\noutro\n"
 
 
 def test_bad_spec_is_one_line_exit_2(tmp_path):

@@ -6,6 +6,6 @@ Modules, one concept each:
   pulse     the fixed-width pulse: scene overrides, the L1 error against d'Alembert, convergence order
   pareto    the Pareto front of (cost, error) points
   table     the atlas table (accuracy_cost.csv): rows from the measures above
-  report    the README section generated from the table: sentences and the recommendation table
+  report    the accuracy-cost page generated from the table: sentences and the recommendation table
   figure    accuracy_cost.png: error against cost, log-log, Pareto front; convergence panel
 """

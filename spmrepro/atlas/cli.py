@@ -106,22 +106,18 @@ def plot_command(table, spec, outputs):
     click.echo(f"wrote {', '.join(outputs)}", err=True)
 
 
-@atlas.command("report", short_help="Write the README section from the table.")
+@atlas.command("report", short_help="Write the accuracy-cost page (results/accuracy_cost.md) from the table.")
 @click.argument("table", type=click.Path(dir_okay=False, exists=True))
 @_spec_option
 @_output_option
-@click.option("--readme", default=None, type=click.Path(dir_okay=False, exists=True),
-              help="Also splice the section into this README between its accuracy-cost markers.")
-def report_command(table, spec, output, readme):
-    """The README section (sentences, recommendation table) generated from the table."""
+def report_command(table, spec, output):
+    """The accuracy-cost page (sentences, recommendation table) generated from the table."""
     from ..config import atomic_path
-    from .report import section, splice
+    from .report import section
     from .table import read_table
 
     report = _spec(spec)["report"]
     text = section(read_table(table), report["comparisons"], report["threshold"])
     with atomic_path(Path(output)) as tmp:
         tmp.write_text(text)
-    if readme:
-        splice(readme, text)
-    click.echo(f"wrote {output}" + (f" and {readme}" if readme else ""), err=True)
+    click.echo(f"wrote {output}", err=True)

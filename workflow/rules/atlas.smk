@@ -6,7 +6,7 @@
 #   atlas_pulse    <results>/atlas/pulse/{run}/           one fixed-width pulse run (`spmrepro simulate`)
 #   atlas_table    <results>/accuracy_cost.csv            everything joined (spmrepro/atlas/table.py)
 #   atlas_figure   <results>/figures/accuracy_cost.png
-#   atlas_report   <results>/accuracy_cost.md             the README section (and the README, config `readme`)
+#   atlas_report   <results>/accuracy_cost.md             the generated page: sentences, recommendation table
 from spmrepro.atlas.pulse import pulse_runs, run_overrides
 
 ATLAS = config.get("accuracy_cost")
@@ -125,14 +125,13 @@ rule atlas_report:
     output:
         results_path("accuracy_cost.md"),
     message:
-        "atlas: the README section from the table -> {output}"
+        "atlas: the accuracy-cost page from the table -> {output}"
     params:
         spec=ATLAS_SPEC,
-        readme=f"--readme {ATLAS['readme']}" if ATLAS and ATLAS.get("readme") else "",
     log:
         results_path("logs/atlas_report.log"),
     shell:
-        "spmrepro pipeline atlas report {input.table} --spec {params.spec:q} --output {output} {params.readme} 2> {log}"
+        "spmrepro pipeline atlas report {input.table} --spec {params.spec:q} --output {output} 2> {log}"
 
 
 rule accuracy_cost:
