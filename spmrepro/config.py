@@ -164,6 +164,17 @@ def files_digest(paths, salt: str, root: Path, length: int = 16) -> str:
     return h.hexdigest()[:length]
 
 
+TEMP_TOKEN_BYTES = 4   # atomic_path's temporary name: .<stem>.<pid>.<2 x this many hex digits><suffix>
+_TEMP_NAME = re.compile(rf"\.(?P<stem>.+)\.[0-9]+\.[0-9a-f]{{{2 * TEMP_TOKEN_BYTES}}}(?P<suffix>\.[^.]+)?")
+
+
+def atomic_target(name: str) -> str | None:
+    """The file name atomic_path was writing when it made the temporary file `name` (a writer killed before
+    its rename leaves one behind), or None if `name` is not such a temporary name."""
+    match = _TEMP_NAME.fullmatch(name)
+    return None if match is None else match["stem"] + (match["suffix"] or "")
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a fresh temporary path next to `path`; rename it onto `path` only if the block succeeds.
@@ -173,7 +184,7 @@ def atomic_path(path):
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.parent / f".{path.stem}.{os.getpid()}.{secrets.token_hex(4)}{path.suffix}"
+    tmp = path.parent / f".{path.stem}.{os.getpid()}.{secrets.token_hex(TEMP_TOKEN_BYTES)}{path.suffix}"
     try:
         yield tmp
         os.replace(tmp, path)

@@ -11,7 +11,7 @@ import click
 
 from .engine import GuardError
 from .guards import xi_warning
-from .run import CHECKPOINT, checkpoint_matches, prepare_output, resume_key, run_scene
+from .run import CHECKPOINT, RunInterrupted, checkpoint_matches, prepare_output, resume_key, run_scene
 from .scene import apply_overrides, build_scene, read_scene_yaml, settled_spec
 
 GUARD_EXIT = 3
@@ -61,7 +61,9 @@ def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads
 
     Exit 0 when finished; 2 on bad input (one line naming the key or file, nothing written); 3 when a guard
     stops the run (a NaN or non-positive density/h/energy, a collapsed time step, or the tensile instability:
-    particles clumping), status.json then says what and where and the last good checkpoint stays."""
+    particles clumping), status.json then says what and where and the last good checkpoint stays; 128 + N when
+    signal N ends it (143 SIGTERM, 130 SIGINT, 129 SIGHUP: a checkpoint at the end of the step in progress,
+    status.json "interrupted" with the checkpoint to --resume from). A directory a live run holds is refused."""
     cfg = apply_overrides(read_scene_yaml(scene_file), overrides)
     positions = None
     if particles is not None or settled_spec(cfg) is not None:
@@ -84,6 +86,9 @@ def simulate(scene_file, output, particles, resume, resume_if_unchanged, threads
     except GuardError as err:
         click.echo(f"spmrepro: simulation stopped: {err}", err=True)
         sys.exit(GUARD_EXIT)
+    except RunInterrupted as err:
+        click.echo(f"spmrepro: simulation interrupted: {output}: {err}", err=True)
+        sys.exit(err.exit_code)
     last = summary["last"]
     click.echo(json.dumps({"output": str(output), "end": summary["end"], "steps": summary["steps"], "t": summary["t"],
                            "e_total": last["e_total"], "div_B_max": last["div_B_max"]}))

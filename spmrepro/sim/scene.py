@@ -17,7 +17,7 @@ units, converted to HL inside):
     stress: central | artificial | riemann   (the stress treatment)          [riemann]
     xi: float in [0, 1]                                                      [1.0]
     xi_form: symmetric | paper  (W(h_b) or W(h_a) in the xi term's B_b part)  [symmetric]
-    second_order: bool (riemann reconstruction, spec §6.3)                   [true]
+    second_order: bool (riemann reconstruction, physics §6.3)                [true]
     cleaning: {sigma: float} | false                                         [false]
     gravity: {g0: float, scale: float} | false  (g_x = -g0 tanh(x/scale))    [false]
     drag: float in [0, 1) | false                                            [false]
@@ -42,6 +42,8 @@ units, converted to HL inside):
     courant: float in (0, 1]                  [0.3]
     force_factor: float > 0                   [0.25]
     checkpoint_every: int > 0                 [100]
+    snapshot_every: int > 0 | null            (also write snapshots/snapshot_<step>.npz at every step that is a
+                                              multiple of it, step 0 included)   [null: snapshot.npz only]
     stop_when: {v_max_below: v, after: t_min [0]}   (stop at the first step with max|v| < v, t >= t_min,
                                               once max|v| has reached v: the relaxed state, not t = 0)  [none]
 
@@ -94,7 +96,7 @@ SCHEMA = {
         "plane_wave": _leaves("amplitude", "wavevector"),
         "pulse": _leaves("amplitude", "width_h", "width", "centre"),
     },
-    "run": {**_leaves("t_end", "max_steps", "courant", "force_factor", "checkpoint_every"),
+    "run": {**_leaves("t_end", "max_steps", "courant", "force_factor", "checkpoint_every", "snapshot_every"),
             "stop_when": _leaves("v_max_below", "after")},
 }
 
@@ -106,6 +108,7 @@ class RunSettings:
     t_end: float
     max_steps: int = 1_000_000
     checkpoint_every: int = 100
+    snapshot_every: int | None = None
     v_max_below: float | None = None
     stop_after: float = 0.0
 
@@ -270,7 +273,8 @@ def _h_fact(cfg):
 
 def _physics(cfg, run_cfg) -> Physics:
     if isinstance(cfg.get("physics"), dict) and "dissipation" in cfg["physics"]:
-        raise InputError("physics.dissipation: renamed physics.stress (central, artificial or riemann)")
+        raise InputError("physics.dissipation: not a scene key; the stress treatment is physics.stress "
+                         "(central, artificial or riemann)")
     phys = _section(cfg, "physics", SCHEMA["physics"], "")
     stress = phys.get("stress", "riemann")
     if stress not in STRESS_KINDS:
@@ -366,7 +370,7 @@ def settled_spec(cfg) -> tuple[tuple[int, int], int] | None:
 
 
 def settled_key(cfg) -> dict | None:
-    """What settled positions depend on (spec §10): box with its boundary kinds, count, kernel, h_fact, seed."""
+    """What settled positions depend on (physics §10): box with its boundary kinds, count, kernel, h_fact, seed."""
     spec = settled_spec(cfg)
     if spec is None:
         return None
@@ -509,6 +513,8 @@ def build_scene(cfg: dict, positions: np.ndarray | None = None) -> Scene:
         t_end=_number(run_cfg, "t_end", "run.", lo=0, lo_open=True),
         max_steps=_number(run_cfg, "max_steps", "run.", 1_000_000, lo=1, integer=True),
         checkpoint_every=_number(run_cfg, "checkpoint_every", "run.", 100, lo=1, integer=True),
+        snapshot_every=None if run_cfg.get("snapshot_every") is None else _number(
+            run_cfg, "snapshot_every", "run.", lo=1, integer=True),
         v_max_below=None if stop is None else _number(stop, "v_max_below", "run.stop_when.", lo=0, lo_open=True),
         stop_after=0.0 if stop is None else _number(stop, "after", "run.stop_when.", 0.0, lo=0.0),
     )
