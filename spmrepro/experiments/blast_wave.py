@@ -23,36 +23,52 @@ from ..kernels import get_kernel, shape
 
 
 @numba.njit(cache=True)
-def _interpolate(x, m, h, kid, cnorm, support, lo, length, n, out):
-    """Scatter m_b W(|r - x_b|, h_b) onto the cell centres of an n x n periodic grid (out is zeroed first)."""
-    cell = length / n
+def _interpolate(x, weight, h, kid, cnorm, support, lo, length, periodic, out):
+    """Scatter weight_b W(|r - x_b|, h_b) onto the cell centres of the nx x ny grid `out` over the box (zeroed
+    first); along a periodic axis with the periodic images, along a wall axis only the cells inside."""
+    nx, ny = out.shape
+    cell_x, cell_y = length[0] / nx, length[1] / ny
     out[:, :] = 0.0
     for b in range(x.shape[0]):
         reach = support * h[b]
-        w0 = cnorm * m[b] / (h[b] * h[b])
-        fx = (x[b, 0] - lo[0]) / cell[0] - 0.5
-        fy = (x[b, 1] - lo[1]) / cell[1] - 0.5
-        i0, i1 = int(math.floor(fx - reach / cell[0])), int(math.ceil(fx + reach / cell[0]))
-        j0, j1 = int(math.floor(fy - reach / cell[1])), int(math.ceil(fy + reach / cell[1]))
+        w0 = cnorm * weight[b] / (h[b] * h[b])
+        fx = (x[b, 0] - lo[0]) / cell_x - 0.5
+        fy = (x[b, 1] - lo[1]) / cell_y - 0.5
+        i0, i1 = int(math.floor(fx - reach / cell_x)), int(math.ceil(fx + reach / cell_x))
+        j0, j1 = int(math.floor(fy - reach / cell_y)), int(math.ceil(fy + reach / cell_y))
         for i in range(i0, i1 + 1):
-            dx = (i - fx) * cell[0]
+            if not periodic[0] and (i < 0 or i >= nx):
+                continue
+            dx = (i - fx) * cell_x
             for j in range(j0, j1 + 1):
-                dy = (j - fy) * cell[1]
+                if not periodic[1] and (j < 0 or j >= ny):
+                    continue
+                dy = (j - fy) * cell_y
                 r = math.sqrt(dx * dx + dy * dy)
                 if r < reach:
-                    out[i % n, j % n] += w0 * shape(kid, r / h[b])
+                    out[i % nx, j % ny] += w0 * shape(kid, r / h[b])
+
+
+def sph_map(snap, values, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(grid x centres, grid y centres, A[i, j]) of the SPH interpolate A(r) = sum_b m_b A_b / rho_b W(r - x_b, h_b)
+    (physics §11.7) of the per-particle `values` A_b, on a shape = (nx, ny) grid of cell centres over the box,
+    with the scene's kernel and every particle's own h; A = rho gives the density sum_b m_b W. Near a wall the
+    map lacks the mirror particles' share (it falls off within a kernel radius)."""
+    kernel = get_kernel(snap.kernel)
+    lo = np.array(snap.setting("box.lo", [-0.5, -0.5]), float)
+    length = np.array(snap.setting("box.hi", [0.5, 0.5]), float) - lo
+    periodic = np.array([kind == "periodic" for kind in snap.setting("box.boundary", ["periodic", "periodic"])])
+    weight = snap["m"] if values is None else snap["m"] * values / snap["rho"]
+    out = np.empty(shape)
+    _interpolate(np.ascontiguousarray(snap["x"]), np.ascontiguousarray(weight, dtype=float), snap["h"], kernel.kid,
+                 kernel.norm(2), kernel.support, lo, length, periodic, out)
+    centres = lambda axis: lo[axis] + (np.arange(shape[axis]) + 0.5) * length[axis] / shape[axis]  # noqa: E731
+    return centres(0), centres(1), out
 
 
 def density_map(snap, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(grid x centres, grid y centres, rho[i, j]) of the SPH-interpolated density, i along x."""
-    kernel = get_kernel(snap.kernel)
-    lo = np.array(snap.setting("box.lo"), float)
-    length = np.array(snap.setting("box.hi"), float) - lo
-    out = np.empty((n, n))
-    _interpolate(np.ascontiguousarray(snap["x"]), snap["m"], snap["h"], kernel.kid, kernel.norm(2), kernel.support,
-                 lo, length, n, out)
-    centres = lambda axis: lo[axis] + (np.arange(n) + 0.5) * length[axis] / n  # noqa: E731
-    return centres(0), centres(1), out
+    """(grid x centres, grid y centres, rho[i, j]) of the SPH-interpolated density on an n x n grid, i along x."""
+    return sph_map(snap, None, (n, n))
 
 
 def mirror_asymmetry(rho: np.ndarray) -> float:
