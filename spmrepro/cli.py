@@ -97,7 +97,7 @@ COMMANDS = {
     "linear": (_command(".linear.cli", "linear"), "The dispersion relation at one or many wavevectors."),
     "simulate": (_command(".sim.cli", "simulate"), "Run a particle scene (snapshots, checkpoints, resume)."),
     "settle": (_command(".sim.cli", "settle_command"), "Make the settled random particles a scene needs."),
-    "draw": (_command(".sim.draw", "draw_command"), "Draw a snapshot to a PNG: particles or the SPH map."),
+    "draw": (_command(".experiments.draw", "draw_command"), "Draw a snapshot to a PNG: particles or the SPH map."),
     "figure": (_command(".figures.cli", "figure_command"), "Rebuild one paper figure and what it needs (snakemake)."),
     "check": (_command(".checks.cli", "check_command"), "Recompute the stored reference numbers; list each miss."),
     "reference": (_command(".checks.cli", "reference_group"), "Rewrite the stored reference numbers."),

@@ -3,7 +3,6 @@ they run), the user's commands sit at the top and the pipeline's steps under `sp
 works on every command, bare `spmrepro` prints its help, `figure` refuses outside a checkout,
 `--threads` out of range is refused before anything compiles, and a non-editable install works (the
 config schema is package data)."""
-import importlib.util
 import json
 import os
 import shutil
@@ -21,8 +20,6 @@ from spmrepro.cli import COMMANDS, GROUPS, PIPELINE_COMMANDS, cli
 ROOT = Path(__file__).resolve().parents[1]
 HEAVY = ("numba", "matplotlib", "scipy")
 SPMREPRO = [sys.executable, "-m", "spmrepro.cli"]
-# `spmrepro draw` lives in spmrepro/sim/draw.py; where that module is absent the command cannot load.
-HAVE_DRAW = importlib.util.find_spec("spmrepro.sim.draw") is not None
 
 
 def run(*args, **kwargs):
@@ -87,8 +84,6 @@ def test_the_pipeline_group_lists_its_steps_as_what_the_rules_call():
 def _command_paths(group, ctx, prefix=()):
     """Every command path below `group` (as a tuple of names), groups included."""
     for name in group.list_commands(ctx):
-        if name == "draw" and not HAVE_DRAW:
-            continue
         command = group.get_command(ctx, name)
         yield (*prefix, name)
         if isinstance(command, click.Group):
@@ -112,7 +107,7 @@ def test_every_command_takes_h_and_help(path, flag):
     assert "-h, --help" in result.stdout
 
 
-@pytest.mark.parametrize("name", [name for name in COMMANDS if name != "draw" or HAVE_DRAW])
+@pytest.mark.parametrize("name", list(COMMANDS))
 def test_every_listed_command_loads(name):
     command = cli.get_command(click.Context(cli), name)
     assert isinstance(command, click.Command) and command.name == name
