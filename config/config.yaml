@@ -90,7 +90,7 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
     sweep: {xi: [1.0, 0.5]}
     threads: 2
 accuracy_cost:            # the accuracy-cost atlas (issue 11): `snakemake --cores 2 accuracy_cost`, not part of `all`
-  readme: README.md       # the report rewrites the README's accuracy-cost section (between its markers)
+  readme: null            # the report writes results/accuracy_cost.md (the README links to it)
   linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
     kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]
     h_over_dx: [1.0, 1.2, 1.5]
