@@ -1,7 +1,7 @@
 """Tracked text describes the software as it is: no development history in code, docs or config.
 
 The git log and CHANGELOG.md hold the history. Every other tracked text file is searched for the words
-of a work log: a work session, a tracker number, a numbered item of a tracker entry, and citations of
+of a work log: a dated work period, a tracker number, a numbered item of a tracker entry, and citations of
 the private design note ("spec" followed by a section sign). The patterns are assembled from pieces so
 that this file does not match them itself.
 """
@@ -15,7 +15,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 PATTERNS = [re.compile(p, re.IGNORECASE) for p in (
-    r"\b" + "session" + r"s?\b",
+    r"\bsess" + r"ions?\b",
     r"\b" + "issue" + r" [0-9]+",
     r"\b" + "item" + r" [0-9]+ of\b",
     re.escape("spec" + " \N{SECTION SIGN}"),
@@ -50,7 +50,7 @@ def history_lines(path: Path) -> list[str]:
 
 
 def test_patterns_catch_the_words_they_look_for():
-    for line in ("in " + "session" + " 14", "(" + "Issue" + " 9)", "item" + " 3 of the list", "spec" + " \u00a76.4"):
+    for line in ("in sess" + "ion 14", "(" + "Issue" + " 9)", "item" + " 3 of the list", "spec" + " \u00a76.4"):
         assert any(p.search(line) for p in PATTERNS), line
     for line in ("pytest_sessionfinish(", "the scan's spec", "issue a warning", "an item of"):
         assert not any(p.search(line) for p in PATTERNS), line

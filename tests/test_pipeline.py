@@ -209,8 +209,9 @@ def test_default_rebuild_leaves_git_status_clean(tmp_path):
     by hand; in CI its quick twin is test_quick_run_leaves_committed_results_untouched.)
 
     Machine independence: the jobs run numpy's baseline SIMD kernels (NPY_DISABLE_CPU_FEATURES, set in
-    workflow/rules/common.smk), so the bytes are the same on any x86-64 machine. Before that, on a
-    machine without AVX-512 (session 11) fig07.png came out with 818 of 224 296 pixels changed."""
+    workflow/rules/common.smk), so the bytes are the same on any x86-64 machine; with numpy's dispatched
+    kernels, fig07.png made on a machine without AVX-512 differs from one made with it in 818 of its
+    224 296 pixels (docs/explanation/determinism.md)."""
     workdir = copy_workflow(tmp_path)
     git = ["git", "-c", "core.autocrlf=false", "-c", "user.name=test", "-c", "user.email=test@localhost"]
     for command in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "fresh clone"]):
