@@ -49,7 +49,7 @@ def test_one_and_two_threads_write_identical_files(tmp_path):
         assert not different, f"{name}: {different} differ between 1 and 2 threads"
     s1, s2 = (json.loads((d / "summary.json").read_text()) for d in (one, two))
     for s in (s1, s2):
-        s.pop("wall_seconds_this_session")
-        s.pop("cpu_seconds_this_session")      # measured costs, not results
-        s.pop("step_seconds_this_session")
+        s.pop("wall_seconds_this_process")
+        s.pop("cpu_seconds_this_process")      # measured costs, not results
+        s.pop("step_seconds_this_process")
     assert s1 == s2

@@ -78,7 +78,7 @@ def pulse_row(run_dir, benchmark) -> dict:
     run, beta = pulse_run(summary)
     config = summary["scene"]
     particles, steps = summary["particles"], summary["steps"]
-    loop = summary.get("step_seconds_this_session")
+    loop = summary.get("step_seconds_this_process")
     dx = (config["box"]["hi"][0] - config["box"]["lo"][0]) / run["columns"]
     value = None
     last = summary["last"]

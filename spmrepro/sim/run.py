@@ -34,9 +34,9 @@ masses M set by initial.density, times T set by the sound speed or pressure; B G
                   same bits)
   summary.json    scene name, config_digest, particles, effects, steps, t, why the run ended ("end": t_end |
                   v_max_below | max_steps; "finished": false for max_steps), this process's wall and CPU
-                  seconds (wall_seconds_this_session, cpu_seconds_this_session; a resumed run counts its own
+                  seconds (wall_seconds_this_process, cpu_seconds_this_process; a resumed run counts its own
                   part) and the wall seconds of its step loop alone, without engine set-up and numba
-                  compilation (step_seconds_this_session), "first" and "last" diagnostics, the "scene". A guard
+                  compilation (step_seconds_this_process), "first" and "last" diagnostics, the "scene". A guard
                   stop writes it too, with "end": "stopped", its "message" and the last diagnostics recorded
                   (and no snapshot), so a sweep can record the run as blown up (the accuracy-cost atlas does)
   status.json     what the directory holds now: {"state", "message", "step", "t", "config_digest"} with state
@@ -529,7 +529,7 @@ def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict],
     if not clipped:
         checkpoint()
     _atomic_savez(output / SNAPSHOT, **_snapshot_arrays(scene, engine, history))
-    summary = _summary(scene, digest, history, end, wall_seconds_this_session=wall, cpu_seconds_this_session=cpu,
-                       step_seconds_this_session=loop)
+    summary = _summary(scene, digest, history, end, wall_seconds_this_process=wall, cpu_seconds_this_process=cpu,
+                       step_seconds_this_process=loop)
     _write_summary(output, summary)
     return summary
