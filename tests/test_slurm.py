@@ -1,6 +1,9 @@
 """The pipeline through Snakemake's own SLURM executor (profiles/slurm) on a real one-node SLURM cluster
 that tests/slurm/start-local-slurm.sh starts on loopback for this module and stops after it.
 
+Opt-in: the tests run only with SPMREPRO_TEST_SLURM=1 in the environment (.ci/run sets it), since
+starting the cluster installs packages and writes /etc/slurm/slurm.conf; otherwise they skip.
+
 - A subset of the quick pipeline submitted through the executor: every job it submits ends COMPLETED,
   and the outputs are byte-identical to a local `--cores 2` run of the same targets.
 - A job cancelled with scancel while its command runs is reported by Snakemake, leaves no output, and
@@ -30,7 +33,15 @@ import yaml
 
 from test_pipeline import QUICK, ROOT, copy_workflow
 
-pytestmark = pytest.mark.slurm
+OPT_IN = "SPMREPRO_TEST_SLURM"
+pytestmark = [
+    pytest.mark.slurm,
+    pytest.mark.skipif(
+        os.environ.get(OPT_IN) != "1",
+        reason=f"opt-in: {OPT_IN}=1 runs these tests, which (as root) install slurm-wlm and munge with apt-get, "
+               "link /etc/slurm/slurm.conf and start a one-node SLURM cluster on loopback",
+    ),
+]
 
 SCRIPTS = ROOT / "tests" / "slurm"
 PROFILE = ROOT / "profiles" / "slurm"
