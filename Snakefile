@@ -2,13 +2,21 @@
 # `snakemake --cores 2` builds everything below from config/config.yaml;
 # `snakemake --cores 2 --configfile config/quick.yaml` is the same pipeline at CI size, written to
 # results/quick/ (every output path goes through results_path() in workflow/rules/common.smk);
-# `snakemake --cores 2 fig05` (or `spmrepro figure 5`) rebuilds one figure and only what it needs.
-# No science here: every rule calls the `spmrepro` CLI; helpers live in workflow/rules/common.smk.
+# `snakemake --cores 2 fig05` (or `spmrepro figure 5`) rebuilds one figure and only what it needs;
+# `snakemake --report report.html all accuracy_cost` writes the HTML report of the results as they are
+# (every figure with its caption, the claims and accuracy-cost tables; nothing is rerun).
+# No science here: every computing rule calls the `spmrepro` CLI (the report pages and the timing merge
+# are scripts in workflow/scripts/); helpers live in workflow/rules/common.smk.
 
 configfile: "config/config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
+# The report's pages and caption numbers: before the rules whose params use them.
+include: "workflow/rules/report.smk"
 include: "workflow/rules/linear.smk"
 # The particle half (Figs 8-11): its data files join FIGURE_DATA, FIGURE_FILES and BENCHMARK_FILES
 # (common.smk), so it comes before the figure rule, rule `all` and the benchmark merge read them.
@@ -19,7 +27,7 @@ include: "workflow/rules/checks.smk"
 # Rule `all` writes no tracked file that a rebuild would change (timings go to the git-ignored
 # results/benchmarks/); `snakemake --cores 2 cost_table` writes the committed cost table on purpose.
 include: "workflow/rules/bench.smk"
-# The accuracy-cost atlas (issue 11): its own target `accuracy_cost`, not part of `all`.
+# The accuracy-cost atlas: its own target `accuracy_cost`, not part of `all`.
 include: "workflow/rules/atlas.smk"
 
 
@@ -31,5 +39,6 @@ rule all:
         FIGURE_FILES,
         results_path("claims.md"),
         results_path("claims.json"),
+        results_path("claims.html"),
         results_path("reference/check.json"),
         results_path("benchmarks/all.tsv"),

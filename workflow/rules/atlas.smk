@@ -7,6 +7,7 @@
 #   atlas_table    <results>/accuracy_cost.csv            everything joined (spmrepro/atlas/table.py)
 #   atlas_figure   <results>/figures/accuracy_cost.png
 #   atlas_report   <results>/accuracy_cost.md             the README section (and the README, config `readme`)
+# and, for the report, rule accuracy_cost_table (report.smk): <results>/accuracy_cost.html.
 from spmrepro.atlas.pulse import pulse_runs, run_overrides
 
 ATLAS = config.get("accuracy_cost")
@@ -107,11 +108,12 @@ rule atlas_figure:
         table=results_path("accuracy_cost.csv"),
         code=ATLAS_CODE + code("atlas/figure.py", "atlas/pareto.py", "atlas/table.py", "figures/style.py"),
     output:
-        results_path("figures/accuracy_cost.png"),
+        report(results_path("figures/accuracy_cost.png"), category="Figures", caption="../report/accuracy_cost.rst"),
     message:
         "atlas: error against cost, Pareto fronts, convergence -> {output}"
     params:
         spec=ATLAS_SPEC,
+        pulse=atlas_pulse_sentences,  # for the report's caption (workflow/rules/report.smk)
     log:
         results_path("logs/atlas_figure.log"),
     shell:
@@ -142,3 +144,4 @@ rule accuracy_cost:
         results_path("accuracy_cost.csv"),
         results_path("figures/accuracy_cost.png"),
         results_path("accuracy_cost.md"),
+        results_path("accuracy_cost.html"),

@@ -10,6 +10,8 @@ rule figure:
     output:
         pdf=results_path("figures/{fig}.pdf"),
         png=report(results_path("figures/{fig}.png"), category="Figures", caption="../report/figure.rst"),
+    params:
+        claims=figure_claims,  # for the report's caption (workflow/rules/report.smk)
     # the highest: a figure is plotted as soon as its data exist, before any other ready job
     priority: 30
     log:
