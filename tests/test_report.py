@@ -109,7 +109,7 @@ def test_claims_table(report):
     assert result["mime_type"] == "text/html"
     page = data(result).decode()
     assert page.encode() == (ROOT / "results" / "claims.html").read_bytes()
-    rows = re.findall(r"<tr>(.*?)</tr>", page)
+    rows = re.findall(r"<tr>(.*?)</tr>", page, re.S)
     assert len(rows) == len(CLAIMS) + 2                      # a header row in each of the two tables
     for claim in CLAIMS:
         assert f"<td>{html.escape(claim['id'], quote=False)}</td>" in page

@@ -81,7 +81,7 @@ def environment(cluster):
 
 
 def start_snakemake(workdir, cluster, *args):
-    """Snakemake in its own session (so a hang can be killed whole), output to workdir/snakemake.out."""
+    """Snakemake as the leader of its own process group (so a hang can be killed whole), output to workdir/snakemake.out."""
     out = open(workdir / "snakemake.out", "w")
     proc = subprocess.Popen([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=environment(cluster),
                             stdout=out, stderr=subprocess.STDOUT, text=True, start_new_session=True)

@@ -79,8 +79,11 @@ def recommendation_table(linear, threshold) -> list[str]:
              "| slow error | fast error | s per particle-step | s per particle per dx/c | neighbours | configurations meeting it |",
              "|---|---|---|---|---|---|---|---|---|"]
 
+    def cell(region):
+        return region_words(region).replace("|", "\\|")   # a bar inside a table cell is escaped
+
     def line(beta, region, name, e, count):
-        return (f"| {beta:g} | {region_words(region)} | {name} | {_err(e, 'slow', region)} | {_err(e, 'fast', region)} "
+        return (f"| {beta:g} | {cell(region)} | {name} | {_err(e, 'slow', region)} | {_err(e, 'fast', region)} "
                 f"| {e['step']:.3g} | {e['cost']:.3g} | {e['neighbours']:.0f} | {count} |")
 
     for beta in betas:
@@ -96,7 +99,7 @@ def recommendation_table(linear, threshold) -> list[str]:
             stable = [(max(e[(m, region)][0] for m in ("slow", "fast")), k, e) for k, e in here.items()
                       if not any(e[(m, region)][1] for m in ("slow", "fast"))]
             if not stable:
-                lines.append(f"| {beta:g} | {region_words(region)} | none (all unstable) | | | | | | {count} |")
+                lines.append(f"| {beta:g} | {cell(region)} | none (all unstable) | | | | | | {count} |")
                 continue
             _, (kernel, h, xi, _), e = min(stable, key=lambda t: t[0])
             lines.append(line(beta, region, f"none; the most accurate: {_config_name(kernel, h, xi)}", e, count))
