@@ -1,6 +1,6 @@
 """Fig 12: slow-mode c_s,num/c_s of the Morris formulation (eq 36) over the (kx, ky) plane (sec 6.2).
 
-On the unperturbed lattice eq 36 is eq 20 at xi = 1 (docs/linear-derivation.md), so this is Fig 5a; the
+On the unperturbed lattice eq 36 is eq 20 at xi = 1 (docs/explanation/linear-derivation.md), so this is Fig 5a; the
 figure says so, with the differences the data file measured against SPM_corr at xi = 1 on the same grid.
 """
 from . import kmap_panels, style
