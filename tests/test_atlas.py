@@ -92,7 +92,7 @@ def test_recommendation_is_the_cheapest_below_threshold_and_the_sentence_uses_th
                       (("gaussian", 1.5, 0.5, 0.01), 8.0, 248, (0.0001, False), (0.0001, False)),
                       (("wendland-c2", 1.0, 0.5, 0.01), 0.5, 8, (math.nan, True), (0.001, False))])
     table = "\n".join(recommendation_table(linear, 0.01))
-    assert "| 0.01 | long wavelengths (|k| -> 0) | quintic h=1.2dx, xi=0.5 |" in table and "2 of 4" in table
+    assert "| 0.01 | long wavelengths (\\|k\\| -> 0) | quintic h=1.2dx, xi=0.5 |" in table and "2 of 4" in table
     sentence = comparison_sentence(linear, 0.01, 0.5, ["cubic", 1.2], ["quintic", 1.2])
     assert "costs 2x the cubic's" in sentence and "cuts" in sentence and "10x" in sentence
     assert "unstable" in comparison_sentence(linear, 0.01, 0.5, ["cubic", 1.2], ["wendland-c2", 1.0])

@@ -17,18 +17,9 @@ from spmrepro.cli import cli
 from spmrepro.sim import run
 from spmrepro.sim.run import RunInterrupted, read_status, run_scene
 from spmrepro.sim.scene import build_scene
+from test_sim_cli import SCENE
 
 SPMREPRO = str(Path(sys.executable).parent / "spmrepro")
-SCENE = {
-    "name": "tiny-box",
-    "box": {"lo": [-0.5, -0.5], "hi": [0.5, 0.5], "boundary": ["periodic", "periodic"]},
-    "particles": {"lattice": [12, 12]},
-    "physics": {"eos": {"kind": "adiabatic", "gamma": 1.4}, "stress": "riemann", "xi": 1.0,
-                "cleaning": {"sigma": 0.3}},
-    "initial": {"density": 1.0, "pressure": 1.0, "magnetic_field": {"beta": 0.5},
-                "pressure_disc": {"radius": 0.2, "pressure": 5.0}},
-    "run": {"t_end": 1.0, "max_steps": 12, "checkpoint_every": 4},
-}
 # ~1500 steps of 1-6 ms: long enough to be stepping when the signal comes, short enough to run again
 LONG = dict(SCENE, run={"t_end": 1000.0, "max_steps": 1500, "checkpoint_every": 50, "snapshot_every": 500})
 STARTUP = 300.0   # seconds to wait for the first checkpoint (a cold numba cache compiles for about a minute)
@@ -44,9 +35,18 @@ def simulate(*args):
     return CliRunner().invoke(cli, ["simulate", *map(str, args), "--no-progress"])
 
 
+def _default_signal_dispositions():
+    """In the child: SIGINT, SIGHUP and SIGTERM at their defaults, as in a run started from a terminal. A test
+    runner started in the background or under nohup passes those signals on ignored, and a run keeps a signal
+    its caller ignores."""
+    for sig in (signal.SIGINT, signal.SIGHUP, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_DFL)
+
+
 def start(scene_file, out, *args):
     return subprocess.Popen([SPMREPRO, "simulate", str(scene_file), "-o", str(out), "--no-progress", "--threads", "1",
-                             *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_signal_dispositions)
 
 
 def wait_until_stepping(proc, out):
