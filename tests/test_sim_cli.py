@@ -103,13 +103,18 @@ def _set(scene, path, value):
 
 
 @pytest.mark.parametrize("path,value,message", [
-    (("kernel",), "spline", "kernel: unknown kernel 'spline'"),
+    (("kernel",), "spline", "kernel: 'spline' is not one of gaussian, truncated-gaussian, cubic"),
     (("physics", "stress"), "magic", "physics.stress: 'magic' is not one of"),
-    (("particles", "lattice"), [-4, 8], "particles.lattice: counts must be positive"),
+    (("particles", "lattice"), [-4, 8], "particles.lattice: must be a list of two positive integers, got [-4, 8]"),
     (("physics", "xi"), 1.5, "physics.xi: must be <= 1.0"),
     (("run", "t_end"), -1, "run.t_end: must be > 0"),
     (("initial", "density"), "dense", "initial.density: must be a number"),
     (("physics", "colour"), "blue", "physics.colour: unknown key"),
+    (("physics", "stres"), "central", "physics.stres: unknown key (did you mean physics.stress?)"),
+    (("initial", "magnetic_field", "bta"), 0.1, "initial.magnetic_field.bta: unknown key (did you mean "
+     "initial.magnetic_field.beta?)"),
+    (("physics", "stress"), "riemman", "physics.stress: 'riemman' is not one of central, artificial, riemann "
+     "(did you mean riemann?)"),
     (("physics", "eos"), {"kind": "polytropic"}, "physics.eos.kind: 'polytropic' is not one of"),
 ])
 def test_bad_scene_is_one_line_and_no_output(tmp_path, path, value, message):

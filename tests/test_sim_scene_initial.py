@@ -12,7 +12,7 @@ from click.testing import CliRunner
 from spmrepro.cli import cli
 from spmrepro.errors import InputError
 from spmrepro.sim.run import config_digest
-from spmrepro.sim.scene import apply_overrides, build_scene
+from spmrepro.sim.scene import apply_overrides, build_scene, resolve_scene
 from spmrepro.sim.state import hl_to_gauss
 
 BASE = {
@@ -183,19 +183,26 @@ def test_set_overrides_become_part_of_the_config_and_digest(tmp_path):
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
     assert summary["scene"]["physics"]["xi"] == 0.5 and summary["scene"]["kernel"] == "cubic"
-    with np.load(out / "snapshot.npz") as snap:
-        assert yaml.safe_load(str(snap["scene"]))["physics"]["xi"] == 0.5
+    # the run stores the resolved scene (every default filled in); its digest is the scene's as given
+    given = apply_overrides(dict(BASE, run={"t_end": 1.0, "max_steps": 1}), ["physics.xi=0.5", "kernel=cubic"])
+    assert summary["scene"] == resolve_scene(given) and summary["scene"]["run"]["courant"] == 0.3
+    assert summary["config_digest"] == config_digest(given)
+    with np.load(out / "snapshot.npz") as snap, np.load(out / "checkpoint.npz") as checkpoint:
+        assert yaml.safe_load(str(snap["scene"])) == summary["scene"] == yaml.safe_load(str(checkpoint["scene"]))
+        assert str(snap["config_digest"]) == str(checkpoint["digest"]) == config_digest(given)
 
 
 @pytest.mark.parametrize("assignment,message", [
-    ("physics.xii=0.5", "--set physics.xii: physics.xii is not a scene key"),
+    ("physics.xii=0.5", "--set physics.xii: physics.xii is not a scene key (did you mean physics.xi?)"),
+    ("initial.magnetic_feld.beta=0.01", "--set initial.magnetic_feld.beta: initial.magnetic_feld is not a scene key "
+     "(did you mean initial.magnetic_field?)"),
     ("physics.xi.value=0.5", "--set physics.xi.value: physics.xi.value is not a scene key"),
     ("colour=red", "--set colour: colour is not a scene key"),
     ("physics.xi", "--set physics.xi: expected KEY=VALUE"),
     ("=0.5", "--set =0.5: expected KEY=VALUE"),
     ("physics.xi=[1", "--set physics.xi: malformed YAML value '[1'"),
     ("physics.xi=1.5", "physics.xi: must be <= 1.0, got 1.5"),
-    ("kernel=spline", "kernel: unknown kernel 'spline'"),
+    ("kernel=spline", "kernel: 'spline' is not one of gaussian, truncated-gaussian, cubic"),
     ("initial.magnetic_field.B=[1, 0]", "initial.magnetic_field: give exactly one of B"),
 ])
 def test_bad_set_is_one_line_exit_2_and_no_output(tmp_path, assignment, message):

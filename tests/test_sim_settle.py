@@ -146,16 +146,16 @@ def test_set_reaches_settle_and_the_remake_command(tmp_path):
     assert result.exit_code == 2
     assert f"make it with: spmrepro settle {scene} -o FILE --set particles.settled.seed=9" in result.stderr
     result = invoke("settle", scene, "--output", tmp_path / "g.npz", "--set", "particles.settled.count=[0, 3]")
-    assert result.exit_code == 2 and "particles.settled.count: counts must be positive" in result.stderr
+    assert result.exit_code == 2 and "particles.settled.count: must be a list of two positive integers" in result.stderr
     assert not (tmp_path / "g.npz").exists() and not (tmp_path / "g.json").exists()
 
 
 @pytest.mark.parametrize("particles,message", [
-    ({"settled": {"count": [4, 0], "seed": 1}}, "particles.settled.count: counts must be positive, got [4, 0]"),
+    ({"settled": {"count": [4, 0], "seed": 1}}, "particles.settled.count: must be a list of two positive integers, got [4, 0]"),
     ({"settled": {"count": [4, 4], "seed": -1}}, "particles.settled.seed: must be >= 0, got -1"),
     ({"settled": {"count": [4, 4], "seed": 1.5}}, "particles.settled.seed: must be an integer, got 1.5"),
     ({"settled": {"count": [4, 4]}}, "particles.settled.seed: missing required key"),
-    ({"settled": {"count": 16, "seed": 1}}, "particles.settled.count: must be a list of two integers, got 16"),
+    ({"settled": {"count": 16, "seed": 1}}, "particles.settled.count: must be a list of two positive integers, got 16"),
     ({"settled": {"count": [4, 4], "seed": 1, "steps": 9}}, "particles.settled.steps: unknown key"),
     ({"settled": [4, 4]}, "particles.settled: must be a mapping, got [4, 4]"),
     ({"lattice": [4, 4], "settled": {"count": [4, 4], "seed": 1}}, "particles: give exactly one of lattice or settled"),

@@ -55,9 +55,9 @@ def sph_map(snap, values, shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarra
     with the scene's kernel and every particle's own h; A = rho gives the density sum_b m_b W. Near a wall the
     map lacks the mirror particles' share (it falls off within a kernel radius)."""
     kernel = get_kernel(snap.kernel)
-    lo = np.array(snap.setting("box.lo", [-0.5, -0.5]), float)
-    length = np.array(snap.setting("box.hi", [0.5, 0.5]), float) - lo
-    periodic = np.array([kind == "periodic" for kind in snap.setting("box.boundary", ["periodic", "periodic"])])
+    lo = np.array(snap.setting("box.lo"), float)
+    length = np.array(snap.setting("box.hi"), float) - lo
+    periodic = np.array([kind == "periodic" for kind in snap.setting("box.boundary")])
     weight = snap["m"] if values is None else snap["m"] * values / snap["rho"]
     out = np.empty(shape)
     _interpolate(np.ascontiguousarray(snap["x"]), np.ascontiguousarray(weight, dtype=float), snap["h"], kernel.kid,

@@ -40,10 +40,11 @@ def exact_density(x, t, u, rho1=1.0, c=1.0):
 
 
 def inflow(snap) -> tuple[float, float, float]:
-    """(u, rho_1, c) of the scene: the left state's x velocity, the density, the sound speed."""
-    left = snap.setting("initial.left.velocity", snap.setting("initial.velocity", [0.0, 0.0]))
-    return (abs(float(left[0])), float(snap.setting("initial.density", 1.0)),
-            float(snap.setting("physics.eos.sound_speed", 1.0)))
+    """(u, rho_1, c) of the resolved scene: the left state's x velocity (a side's velocity is the uniform one
+    where the side leaves it out), the density, the sound speed."""
+    left = snap.setting("initial.left.velocity", snap.setting("initial.velocity"))
+    return (abs(float(left[0])), float(snap.setting("initial.density")),
+            float(snap.setting("physics.eos.sound_speed")))
 
 
 def run_measures(snap) -> dict:

@@ -88,8 +88,8 @@ def field_map(snap, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _box(snap) -> tuple[np.ndarray, np.ndarray]:
-    lo = np.array(snap.setting("box.lo", [-0.5, -0.5]), float)
-    return lo, np.array(snap.setting("box.hi", [0.5, 0.5]), float) - lo
+    lo = np.array(snap.setting("box.lo"), float)
+    return lo, np.array(snap.setting("box.hi"), float) - lo
 
 
 def draw(snapshot, output, field: str = "rho", map: bool = False) -> Path:

@@ -19,13 +19,14 @@ BULK, CENTRE, TAIL = 1.5, 0.25, (1.0, 1.5)
 
 
 def profile_parameters(snap) -> dict:
-    g0 = float(snap.setting("physics.gravity.g0", 2.0))
-    scale = float(snap.setting("physics.gravity.scale", 1.0))
-    c = float(snap.setting("physics.eos.sound_speed", 1.0))
+    """g0, a, the index g0 a / c^2, the half width L and rho_c of the resolved scene."""
+    g0 = float(snap.setting("physics.gravity.g0"))
+    scale = float(snap.setting("physics.gravity.scale"))
+    c = float(snap.setting("physics.eos.sound_speed"))
     lo, hi = snap.setting("box.lo"), snap.setting("box.hi")
     half = 0.5 * (float(hi[0]) - float(lo[0]))
     n = g0 * scale / (c * c)
-    rho0 = float(snap.setting("initial.density", 1.0))
+    rho0 = float(snap.setting("initial.density"))
     integral = quad(lambda x: np.cosh(x / scale) ** -n, -half, half)[0]
     return {"g0": g0, "scale": scale, "index": n, "half_width": half, "rho_c": rho0 * 2 * half / integral}
 

@@ -34,7 +34,8 @@ def exact_velocity(x, t, amplitude, width, centre=0.0, sound_speed=1.0):
 
 
 def pulse_parameters(snap) -> dict:
-    """Amplitude, width, centre and sound speed of the scene's pulse (width_h in units of h0 = h_fact dx)."""
+    """Amplitude, width, centre and sound speed of the scene's pulse (width_h in units of h0 = h_fact dx), from
+    the resolved scene."""
     pulse = snap.setting("initial.pulse")
     if not isinstance(pulse, dict):
         raise InputError(f"snapshot: {snap.path} has no initial.pulse (not an isolated-wave run)")
@@ -42,10 +43,10 @@ def pulse_parameters(snap) -> dict:
     nx, ny = snap.setting("particles.lattice")
     dx = (hi[0] - lo[0]) / nx
     cell = float(np.prod(hi - lo)) / (nx * ny)
-    h0 = float(snap.setting("h_fact", 1.2)) * math.sqrt(cell)
+    h0 = float(snap.setting("h_fact")) * math.sqrt(cell)
     width = float(pulse["width"]) if "width" in pulse else float(pulse["width_h"]) * h0
-    return {"amplitude": float(pulse["amplitude"]), "width": width, "centre": float(pulse.get("centre", 0.0)),
-            "sound_speed": float(snap.setting("physics.eos.sound_speed", 1.0)), "dx": dx, "h0": h0,
+    return {"amplitude": float(pulse["amplitude"]), "width": width, "centre": float(pulse["centre"]),
+            "sound_speed": float(snap.setting("physics.eos.sound_speed")), "dx": dx, "h0": h0,
             "lo_x": float(lo[0]), "columns": int(nx)}
 
 

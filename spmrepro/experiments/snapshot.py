@@ -14,16 +14,21 @@ FIELDS = ("x", "v", "B", "rho", "P", "u", "psi", "h", "m", "div_B_error")
 
 
 class Snapshot(dict):
-    """Final particle arrays of one run (B in Gaussian units) with `.t`, `.scene` (the config dict) and `.path`."""
+    """Final particle arrays of one run (B in Gaussian units) with `.t`, `.scene` (the scene the run stored:
+    the resolved one) and `.path`; `.digest`: the run's config digest as stored (None: computed from `.scene`)."""
 
     t: float
     steps: int
     scene: dict
     path: str
+    digest: str | None = None
 
     def setting(self, dotted: str, default=None):
-        """The scene's value at a dotted key path (`physics.xi`), or `default` where it is absent."""
-        node = self.scene
+        """The resolved scene's value at a dotted key path (`physics.xi`): the scene's own or the schema's
+        default (spmrepro/sim/scene.schema.yaml); `default` only where the schema has none either."""
+        from ..sim.scene import fill_defaults
+
+        node = fill_defaults(self.scene)
         for part in dotted.split("."):
             if not isinstance(node, dict) or part not in node:
                 return default
@@ -32,11 +37,11 @@ class Snapshot(dict):
 
     @property
     def xi(self) -> float:
-        return float(self.setting("physics.xi", 1.0))
+        return float(self.setting("physics.xi"))
 
     @property
     def kernel(self) -> str:
-        return str(self.setting("kernel", "truncated-gaussian"))
+        return str(self.setting("kernel"))
 
     @property
     def beta(self) -> float | None:
@@ -50,10 +55,10 @@ class Snapshot(dict):
         from ..sim.run import config_digest
 
         t_end = self.setting("run.t_end")
-        return {"path": self.path, "digest": config_digest(self.scene), "t": self.t, "steps": self.steps,
-                "t_end": None if t_end is None else float(t_end), "xi": self.xi, "kernel": self.kernel, "beta": self.beta,
-                "xi_form": str(self.setting("physics.xi_form", "symmetric")), "particles": int(self["m"].size),
-                "stress": str(self.setting("physics.stress", self.setting("physics.dissipation", "riemann")))}
+        return {"path": self.path, "digest": self.digest or config_digest(self.scene), "t": self.t,
+                "steps": self.steps, "t_end": None if t_end is None else float(t_end), "xi": self.xi,
+                "kernel": self.kernel, "beta": self.beta, "xi_form": str(self.setting("physics.xi_form")),
+                "particles": int(self["m"].size), "stress": str(self.setting("physics.stress"))}
 
 
 def load_snapshot(path) -> Snapshot:
@@ -67,6 +72,8 @@ def load_snapshot(path) -> Snapshot:
             snap.t = float(data["t"])
             snap.steps = int(data["step"])
             snap.scene = yaml.safe_load(str(data["scene"]))
+            if "config_digest" in data.files:
+                snap.digest = str(data["config_digest"])
     except (KeyError, ValueError, OSError, zipfile.BadZipFile, yaml.YAMLError) as err:
         raise InputError(f"snapshot: {path} is not a spmrepro snapshot ({err})") from None
     snap.path = str(path)

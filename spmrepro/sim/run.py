@@ -14,7 +14,9 @@ masses M set by initial.density, times T set by the sound speed or pressure; B G
                       times a speed; 0 without cleaning)
                     div_B_error (N,) h |div B| / |B| (0 where B = 0)
                     t () time [T]; step () steps taken since t = 0
-                    scene () the scene config as YAML text (after --set)
+                    scene () the resolved scene as YAML text: the scene after --set with every default
+                      filled in (spmrepro.sim.scene.resolve_scene)
+                    config_digest () config_digest of the scene as given (after --set, before the defaults)
                     history_<name> (steps + 1,) one row per step from t = 0 (Engine.diagnostics): t, step,
                       dt (the next step's), momentum_x, momentum_y, mass, the energies e_kin, e_mag, e_th,
                       e_psi, e_total, v_max, div_B_mean, div_B_max, neighbours (mean count), density_iterations
@@ -26,7 +28,7 @@ masses M set by initial.density, times T set by the sound speed or pressure; B G
   checkpoint.npz  the state to continue from, every run.checkpoint_every steps, at the end, and when a signal
                   ends the run: state_<array> (the particle arrays, the field as b = B / rho in Heaviside-Lorentz
                   units), rates_<name> (the last evaluation's rates, needed to continue bit for bit), t, step,
-                  history_<name>, digest (config_digest), resume_key.
+                  history_<name>, digest (config_digest), resume_key, scene (the resolved scene, YAML text).
                   Written atomically, so a crash or a guard stop leaves the last good one; `--resume` (resume=True)
                   continues from it. A run that ends at run.t_end with a last step shortened to land on t_end
                   keeps the checkpoint from before that step, so a resume with a longer t_end continues bit for
@@ -36,7 +38,7 @@ masses M set by initial.density, times T set by the sound speed or pressure; B G
                   v_max_below | max_steps; "finished": false for max_steps), this process's wall and CPU
                   seconds (wall_seconds_this_process, cpu_seconds_this_process; a resumed run counts its own
                   part) and the wall seconds of its step loop alone, without engine set-up and numba
-                  compilation (step_seconds_this_process), "first" and "last" diagnostics, the "scene". A guard
+                  compilation (step_seconds_this_process), "first" and "last" diagnostics, the resolved "scene". A guard
                   stop writes it too, with "end": "stopped", its "message" and the last diagnostics recorded
                   (and no snapshot), so a sweep can record the run as blown up (the accuracy-cost atlas does)
   status.json     what the directory holds now: {"state", "message", "step", "t", "config_digest"} with state
@@ -148,12 +150,15 @@ def _history_arrays(history: list[dict]) -> dict[str, np.ndarray]:
     return {f"history_{k}": np.array([d[k] for d in history]) for k in history[0]} if history else {}
 
 
-def save_checkpoint(path: Path, engine: Engine, history: list[dict], digest: str, key: str) -> None:
-    """State, the rates of the last evaluation (needed to continue bit for bit), history, config digest and
-    the run's resume_key."""
+def save_checkpoint(path: Path, engine: Engine, history: list[dict], digest: str, key: str,
+                    scene: dict | None = None) -> None:
+    """State, the rates of the last evaluation (needed to continue bit for bit), history, config digest,
+    the run's resume_key and (given) the resolved scene."""
     arrays = {f"state_{k}": a for k, a in engine.state.arrays().items()}
     arrays.update({f"rates_{f.name}": getattr(engine.rates, f.name) for f in fields(Rates)
                    if getattr(engine.rates, f.name) is not None})
+    if scene is not None:
+        arrays["scene"] = yaml.safe_dump(scene, sort_keys=False)
     _atomic_savez(path, **arrays, t=engine.state.t, step=engine.state.step, digest=digest, resume_key=key,
                   **_history_arrays(history))
 
@@ -449,7 +454,7 @@ def _summary(scene: Scene, digest: str, history: list[dict], end: str, **extra) 
             "effects": scene.physics.effects.describe(), "steps": int(s.step), "t": float(s.t), "end": end,
             "finished": end not in ("max_steps", "stopped"), **extra,
             "first": _json_safe(history[0]) if history else None, "last": _json_safe(history[-1]) if history else None,
-            "scene": scene.config}
+            "scene": scene.resolved}
 
 
 def _write_summary(output: Path, summary: dict) -> None:
@@ -462,7 +467,8 @@ def _snapshot_arrays(scene: Scene, engine: Engine, history: list[dict]) -> dict:
     s, r = engine.state, engine.rates
     return dict(x=s.x, v=s.v, B=hl_to_gauss(s.B), rho=s.rho, P=r.P, u=s.u, psi=s.psi, h=s.h, omega=s.omega, m=s.m,
                 div_B_error=engine.div_B_error(), t=s.t, step=s.step,
-                scene=yaml.safe_dump(scene.config, sort_keys=False), **_history_arrays(history))
+                scene=yaml.safe_dump(scene.resolved, sort_keys=False), config_digest=config_digest(scene.config),
+                **_history_arrays(history))
 
 
 def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict], rates, progress,
@@ -487,7 +493,7 @@ def _run(scene: Scene, output: Path, digest: str, key: str, history: list[dict],
 
     def checkpoint():
         nonlocal saved
-        save_checkpoint(output / CHECKPOINT, engine, history, digest, key)
+        save_checkpoint(output / CHECKPOINT, engine, history, digest, key, scene.resolved)
         saved = s.step
 
     def snapshot_due():
