@@ -119,3 +119,12 @@ def test_the_pipeline_runs_keep_their_reference_digests():
                 resolve_scene(cfg)
                 digests.add(config_digest(cfg))
     assert stored and stored <= digests
+
+
+def test_the_workflow_reads_no_scene_file_itself():
+    rules = ROOT / "workflow" / "rules"
+    for smk in rules.glob("*.smk"):
+        text = smk.read_text()
+        assert "yaml.safe_load" not in text and "truncated-gaussian" not in text, smk.name
+        # declarative rule files: no function beside a rule (`snakemake --lint`)
+        assert not ("\nrule " in text and "\ndef " in text), smk.name

@@ -8,16 +8,12 @@
 #   atlas_figure   <results>/figures/accuracy_cost.png
 #   atlas_report   <results>/accuracy_cost.md             the generated page: sentences, recommendation table
 # and, for the report, rule accuracy_cost_table (report.smk): <results>/accuracy_cost.html.
-from spmrepro.atlas.pulse import pulse_runs, run_overrides
+from spmrepro.atlas.pulse import pulse_runs
 
 ATLAS = config.get("accuracy_cost")
 ATLAS_SPEC = json.dumps(ATLAS, sort_keys=True) if ATLAS else "{}"
 ATLAS_RUNS = pulse_runs(ATLAS["pulse"]) if ATLAS else {}
 ATLAS_CODE = code(*RUN_CODE, "config.schema.yaml", "atlas/__init__.py", "atlas/cli.py")
-
-
-def atlas_run_options(wildcards):
-    return " ".join(f"--set {s!r}" for s in run_overrides(ATLAS["pulse"], ATLAS_RUNS[wildcards.run]))
 
 
 rule atlas_linear:
@@ -33,6 +29,8 @@ rule atlas_linear:
         results_path("logs/atlas_linear.log"),
     benchmark:
         results_path("benchmarks/atlas_linear/linear.tsv")
+    conda:
+        ENV
     shell:
         "spmrepro pipeline atlas linear --spec {params.spec:q} --output {output} 2> {log}"
 
@@ -53,6 +51,8 @@ rule atlas_probe:
         results_path("logs/atlas_probe/{stress}.log"),
     benchmark:
         results_path("benchmarks/atlas_probe/{stress}.tsv")
+    conda:
+        ENV
     shell:
         "spmrepro pipeline atlas probe --spec {params.spec:q} --stress {wildcards.stress} --output {output} 2> {log}"
 
@@ -74,6 +74,8 @@ rule atlas_pulse:
         results_path("logs/atlas_pulse/{run}.log"),
     benchmark:
         results_path("benchmarks/atlas_pulse/{run}.tsv")
+    conda:
+        ENV
     shell:
         # exit 3: a guard stopped the run (it blew up: NaN, clumping, a collapsed step); its summary.json says
         # so and the table records the run as unstable. A snapshot.npz is written only by a finished run.
@@ -94,11 +96,11 @@ rule atlas_table:
     message:
         "atlas: the accuracy-cost table -> {output}"
     params:
-        options=lambda wildcards, input: " ".join(
-            [f"--probe {p}" for p in input.probes]
-            + [f"--run {Path(s).parent} {b}" for s, b in zip(input.runs, input.benchmarks)]),
+        options=atlas_table_options,
     log:
         results_path("logs/atlas_table.log"),
+    conda:
+        ENV
     shell:
         "spmrepro pipeline atlas table --linear {input.linear} {params.options} --output {output} 2> {log}"
 
@@ -116,6 +118,8 @@ rule atlas_figure:
         pulse=atlas_pulse_sentences,  # for the report's caption (workflow/rules/report.smk)
     log:
         results_path("logs/atlas_figure.log"),
+    conda:
+        ENV
     shell:
         "spmrepro pipeline atlas plot {input.table} --spec {params.spec:q} --output {output} 2> {log}"
 
@@ -132,6 +136,8 @@ rule atlas_report:
         spec=ATLAS_SPEC,
     log:
         results_path("logs/atlas_report.log"),
+    conda:
+        ENV
     shell:
         "spmrepro pipeline atlas report {input.table} --spec {params.spec:q} --output {output} 2> {log}"
 

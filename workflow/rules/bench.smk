@@ -26,5 +26,9 @@ rule cost_table:
         results_path("benchmarks.tsv"),
     message:
         "cost table (the timings of the last run of each job) -> {output}"
+    log:
+        results_path("logs/cost_table.log"),
+    conda:
+        ENV
     shell:
-        "cp {input} {output}"
+        "cp {input} {output} 2> {log}"

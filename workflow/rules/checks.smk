@@ -25,12 +25,15 @@ rule claims:
 rule reference_check:
     input:
         reference=REFERENCE_FILE,
-        experiments=[data_file(e) for e in EXPERIMENTS_CHECKED] + [EXPERIMENTS_REFERENCE_FILE] * bool(EXPERIMENTS_CHECKED),
+        experiments=[data_file(e) for e in EXPERIMENTS_CHECKED],
+        experiments_reference=[EXPERIMENTS_REFERENCE_FILE] * bool(EXPERIMENTS_CHECKED),
         code=REFERENCE_CODE + EXPERIMENT_REFERENCE_CODE,
     output:
         results_path("reference/check.json"),
     message:
         "reference check -> {output}"
+    params:
+        experiments=experiment_check_options,
     log:
         results_path("logs/reference_check/check.log"),
     benchmark:
@@ -38,4 +41,4 @@ rule reference_check:
     conda:
         ENV
     shell:
-        "spmrepro check --reference {input.reference} {EXPERIMENT_CHECK_OPTIONS} --output {output} 2> {log}"
+        "spmrepro check --reference {input.reference} {params.experiments} --output {output} 2> {log}"

@@ -12,8 +12,10 @@
 # The one input that does not move is the stored reference, REFERENCE_FILE (results/reference/linear.json):
 # it is committed source, written only by `spmrepro reference update`.
 import ast
+import functools
 import json
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -149,3 +151,213 @@ def figure_data(wildcards):
 def job_spec(wildcards):
     """The job's config section as JSON: passed to the CLI, and a params rerun trigger for snakemake."""
     return json.dumps(config["linear"][wildcards.job], sort_keys=True)
+
+
+# -- the particle runs (simulate.smk) -------------------------------------------------------------------
+# A run's scene is the experiment's scene file with the config's `set` overrides and the run's sweep values
+# applied; spmrepro resolves it (checked, every default filled in) and the rules read the resolved scene:
+# its kernel, and whether its particles are settled.
+
+
+def analyse_code(wildcards):
+    """The analyse command, the experiment's own module, the snapshot reader and the data writer."""
+    return code(*ANALYSE_CODE, f"experiments/{wildcards.experiment}.py")
+
+
+def _label(key, value):
+    return f"{key}{value:g}" if isinstance(value, (int, float)) else str(value)
+
+
+def experiment_runs(experiment):
+    """{run id: {sweep key: value}} for every combination of the experiment's sweep lists."""
+    sweep = config["simulate"][experiment].get("sweep", {})
+    runs = [{}]
+    for key in SWEEP_KEYS:
+        if key in sweep:
+            runs = [{**run, key: value} for run in runs for value in sweep[key]]
+    return {"_".join(_label(k, v) for k, v in run.items()) or "run": run for run in runs}
+
+
+def scene_file(wildcards):
+    return config["simulate"][wildcards.experiment]["scene"]
+
+
+def _sets(experiment, values):
+    """{scene key: value} of the config's overrides and the sweep `values` of one run (or settling)."""
+    return {**config["simulate"][experiment].get("set", {}), **{SWEEP_KEYS[k]: v for k, v in values.items()}}
+
+
+def _overrides(experiment, values):
+    return " ".join(f"--set {key}={json.dumps(value)!r}" for key, value in sorted(_sets(experiment, values).items()))
+
+
+@functools.cache
+def resolved_run_scene(experiment, run):
+    """The run's scene as `spmrepro simulate` resolves it: the scene file, the overrides, the schema's defaults."""
+    from spmrepro.sim.scene import apply_overrides, read_scene_yaml, resolve_scene
+
+    sets = _sets(experiment, experiment_runs(experiment)[run])
+    cfg = read_scene_yaml(config["simulate"][experiment]["scene"])
+    return resolve_scene(apply_overrides(cfg, [f"{key}={json.dumps(value)}" for key, value in sorted(sets.items())]))
+
+
+def check_run_scenes(experiments):
+    """Resolve every run's scene now: a bad scene or override is one line before any job starts."""
+    for experiment in experiments:
+        for run in experiment_runs(experiment):
+            try:
+                resolved_run_scene(experiment, run)
+            except InputError as err:
+                sys.exit(f"spmrepro: error: simulate.{experiment} (run {run}): {err}")
+
+
+def run_kernel(experiment, run):
+    return resolved_run_scene(experiment, run)["kernel"]
+
+
+def run_settles(experiment, run):
+    """Whether the run's particles are settled ones (`spmrepro settle` makes them first)."""
+    return resolved_run_scene(experiment, run)["particles"].get("settled") is not None
+
+
+def settled_kernels(experiment):
+    """The kernels the experiment's runs settle particles for (one settle job each)."""
+    return sorted({run_kernel(experiment, run) for run in experiment_runs(experiment) if run_settles(experiment, run)})
+
+
+def _settled_file(wildcards):
+    kernel = run_kernel(wildcards.experiment, wildcards.run)
+    return results_path(f"sim/{wildcards.experiment}/settled-{kernel}.npz")
+
+
+def run_inputs(wildcards):
+    inputs = {"scene": scene_file(wildcards), "code": ENGINE_CODE}
+    if run_settles(wildcards.experiment, wildcards.run):
+        inputs["particles"] = _settled_file(wildcards)
+    return inputs
+
+
+def run_options(wildcards):
+    options = _overrides(wildcards.experiment, experiment_runs(wildcards.experiment)[wildcards.run])
+    if run_settles(wildcards.experiment, wildcards.run):
+        options += f" --particles {_settled_file(wildcards)}"
+    return options
+
+
+def settle_options(wildcards):
+    return _overrides(wildcards.experiment, {"kernel": wildcards.kernel})
+
+
+def experiment_threads(wildcards):
+    return config["simulate"][wildcards.experiment].get("threads", 1)
+
+
+def experiment_snapshots(wildcards):
+    return [results_path(f"sim/{wildcards.experiment}/{run}/snapshot.npz") for run in experiment_runs(wildcards.experiment)]
+
+
+def measured_costs(table_path):
+    """{(rule, wildcards): (wall seconds, peak MB)} of the cost table's measured jobs ({} without one)."""
+    table = {}
+    if Path(table_path).is_file():
+        with open(table_path) as handle:
+            next(handle)
+            for line in handle:
+                rule_name, wildcards, wall, rss = line.rstrip("\n").split("\t")[:4]
+                if rss != "NA":
+                    table[(rule_name, wildcards)] = (float(wall), float(rss))
+    return table
+
+
+def _cost(rule_name, experiment, key):
+    exact = MEASURED.get((rule_name, key))
+    if exact:
+        return exact
+    same = [v for (r, w), v in MEASURED.items() if r == rule_name and w.split(".")[0] == experiment]
+    return (max(v[0] for v in same), max(v[1] for v in same)) if same else None
+
+
+def measured_mem_mb(rule_name):
+    def mem_mb(wildcards):
+        key = f"{wildcards.experiment}.{getattr(wildcards, 'run', getattr(wildcards, 'kernel', ''))}"
+        cost = _cost(rule_name, wildcards.experiment, key)
+        return int(1.5 * cost[1] + 100) if cost else 1000
+    return mem_mb
+
+
+def measured_runtime(rule_name):
+    def runtime(wildcards):
+        key = f"{wildcards.experiment}.{getattr(wildcards, 'run', getattr(wildcards, 'kernel', ''))}"
+        cost = _cost(rule_name, wildcards.experiment, key)
+        return int((2 * cost[0] + COLD_COMPILE_S) / 60) + 1 if cost else 60
+    return runtime
+
+
+def experiment_check_options(wildcards, input):
+    """The reference check's options for the stored experiment numbers and the data files checked against them."""
+    return " ".join([f"--experiments-reference {path}" for path in input.experiments_reference]
+                    + [f"--experiments {path}" for path in input.experiments])
+
+
+# -- the accuracy-cost atlas (atlas.smk) ------------------------------------------------------------------
+
+
+def atlas_run_options(wildcards):
+    from spmrepro.atlas.pulse import run_overrides
+
+    return " ".join(f"--set {s!r}" for s in run_overrides(ATLAS["pulse"], ATLAS_RUNS[wildcards.run]))
+
+
+def atlas_table_options(wildcards, input):
+    return " ".join([f"--probe {p}" for p in input.probes]
+                    + [f"--run {Path(s).parent} {b}" for s, b in zip(input.runs, input.benchmarks)])
+
+
+# -- the report (report.smk): the numbers the captions quote ---------------------------------------------
+
+
+class FigureClaims(dict):
+    """Every claim of a claims file by id; in `about` the ids of those whose paper section names the figure
+    (e.g. "4.2 / Fig 5a" for fig05), in `verdicts` how many of those agree and disagree. The report lists it
+    among the job's parameters by its source only."""
+
+    def __init__(self, path, fig):
+        claims = {}
+        if Path(path).is_file():
+            with open(path) as handle:
+                claims = {claim["id"]: claim for claim in json.load(handle)["claims"]}
+        super().__init__(claims)
+        number = int(fig.removeprefix("fig"))
+        self.source = path
+        self.about = [cid for cid, claim in claims.items()
+                      if number in {int(n) for n in re.findall(r"Fig (\d+)", claim["section"])}]
+        self.verdicts = {verdict: sum(claims[cid]["verdict"] == verdict for cid in self.about)
+                         for verdict in ("agrees", "disagrees")}
+
+    def __str__(self):
+        return f"{self.source} ({len(self.about)} claims about this figure)"
+
+
+def figure_claims(wildcards, input):
+    """The claims table's claims, for the caption of figure `wildcards.fig` ({} before claims.json exists)."""
+    return FigureClaims(results_path("claims.json"), wildcards.fig)
+
+
+def claims_summary(wildcards, input):
+    """The verdict counts of the claims table, for its caption ({} while claims.json is still to be made)."""
+    if not Path(input.json).is_file():
+        return {}
+    with open(input.json) as handle:
+        return json.load(handle)["summary"]
+
+
+def atlas_pulse_sentences(wildcards, input):
+    """The accuracy-cost section's sentences on the cheapest accurate pulse runs, from the table, for a caption
+    ([] while the table is still to be made)."""
+    from spmrepro.atlas.report import pulse_lines
+    from spmrepro.atlas.table import read_table
+
+    if not Path(input.table).is_file():
+        return []
+    return [line for line in pulse_lines(read_table(input.table), ATLAS["report"]["threshold"])
+            if line.startswith("At beta = ")]
