@@ -243,7 +243,7 @@ def test_snapshot_series_changes_no_bit_and_resume_continues_it(tmp_path):
     assert simulate(scene, "-o", plain).exit_code == 0
     assert simulate(scene, "-o", series, "--set", "run.snapshot_every=5").exit_code == 0
     assert_same_bits(plain / "snapshot.npz", series / "snapshot.npz", but=("scene",))   # the text names the key
-    assert_same_bits(plain / "checkpoint.npz", series / "checkpoint.npz")
+    assert_same_bits(plain / "checkpoint.npz", series / "checkpoint.npz", but=("scene",))   # it stores the scene too
     assert sorted(p.name for p in (series / "snapshots").iterdir()) == [
         "snapshot_000000.npz", "snapshot_000005.npz", "snapshot_000010.npz"]
     # a series member is the final snapshot of a run that stopped there
@@ -266,9 +266,9 @@ def test_snapshot_series_changes_no_bit_and_resume_continues_it(tmp_path):
 @pytest.mark.parametrize("value, message", [
     ("0", "run.snapshot_every: must be >= 1, got 0"),
     ("-5", "run.snapshot_every: must be >= 1, got -5"),
-    ("2.5", "run.snapshot_every: must be an integer, got 2.5"),
-    ("often", "run.snapshot_every: must be an integer, got 'often'"),
-    ("true", "run.snapshot_every: must be an integer, got True"),
+    ("2.5", "run.snapshot_every: must be an integer or null, got 2.5"),
+    ("often", "run.snapshot_every: must be an integer or null, got 'often'"),
+    ("true", "run.snapshot_every: must be an integer or null, got True"),
 ])
 def test_bad_snapshot_every_is_one_line(tmp_path, value, message):
     out = tmp_path / "out"
