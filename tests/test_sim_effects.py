@@ -5,12 +5,15 @@ accumulator) and its generated loop does not call the term; a hydrodynamic run e
 B = 0 to round-off; the generated module is compiled once however many jobs ask for it at once.
 """
 import ast
+import builtins
+import dis
 import importlib
 import json
 import os
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,7 +21,7 @@ import pytest
 from spmrepro.sim.effects import Adiabatic, Cleaning
 from spmrepro.sim.engine import Engine, Physics
 from spmrepro.sim.forces import STRESS_KINDS
-from spmrepro.sim.pairloop import EffectSet, accumulators, columns, source
+from spmrepro.sim.pairloop import all_effect_sets, accumulators, assemble, columns, scratch, source, source_digests
 from spmrepro.sim.state import Box, uniform_state
 
 BOX = Box((0.0, 0.0), (1.0, 1.0))
@@ -175,3 +178,56 @@ def test_the_fastmath_loops_call_only_inlined_functions(effects):
         assert func.targetoptions.get("inline") == "always", f"{name} is called from a fastmath loop but not inlined"
         todo += list(_numba_callees(func))
     assert "exp" in seen  # reached only through shape_d1_row: the walk follows callees, not just the imports
+
+
+def test_every_effect_set_is_enumerated_once():
+    sets = all_effect_sets()
+    assert len(sets) == len({fx.name for fx in sets}) == 56
+
+
+@pytest.mark.parametrize("effects", all_effect_sets(), ids=lambda fx: fx.name)
+def test_a_generated_module_defines_every_name_it_reads_and_takes_its_declared_arguments(effects, tmp_path):
+    """Without compiling: every global a generated function reads (a column, a scratch row, an accumulator,
+    a term function) is defined by the module, and each function takes the arguments the terms declare, with
+    one numba type each in SIGNATURES."""
+    path = tmp_path / "loop.py"  # (numba's cache=True wants a source file)
+    path.write_text(source(effects))
+    namespace = {}
+    exec(compile(path.read_text(), str(path), "exec"), namespace)  # defines the dispatchers, compiles nothing
+    loop = assemble(effects)
+    declared = {"pack": loop.pack_args, "rates": loop.rates_args, **{f.name: f.args for f in loop.functions}}
+    assert list(namespace["SIGNATURES"]) == list(declared)
+    for name, args in declared.items():
+        py_func = namespace[name].py_func
+        assert py_func.__code__.co_varnames[:py_func.__code__.co_argcount] == tuple(a.name for a in args)
+        assert namespace["SIGNATURES"][name].count(",") + 1 == len(args) + sum(a.type.count(",") for a in args)
+    for name in ("pack", "pair_block", "rates", *(f.name for f in loop.functions)):
+        code = namespace[name].py_func.__code__
+        names = {i.argval for i in dis.get_instructions(code) if i.opname == "LOAD_GLOBAL"} - set(vars(builtins))
+        assert names <= set(namespace), (name, names - set(namespace))
+
+
+def test_the_generated_sources_are_the_recorded_ones():
+    """tests/data/pairloop_sources.json holds the sha256 of each effect set's generated module: the
+    modules whose results the regression, thread and cache tests check. A change to the skeleton, the
+    assembler or a term that changes any generated source fails here; it needs those tests' evidence
+    (results bit for bit), and then new digests:
+    python -c 'import json; from spmrepro.sim.pairloop import source_digests;
+    print(json.dumps(source_digests(), indent=1, sort_keys=True))' > tests/data/pairloop_sources.json"""
+    recorded = json.loads((Path(__file__).parent / "data" / "pairloop_sources.json").read_text())
+    changed = [name for name, digest in source_digests().items() if recorded.get(name) != digest]
+    assert not changed and len(recorded) == 56, changed
+
+
+def test_a_term_declares_what_its_code_reads():
+    """Each table column, partner row and accumulator a set's source names is declared by one of its
+    terms (or is the loop's own), and each declared one is used."""
+    for fx in all_effect_sets():
+        text = source(fx)
+        body = text[text.index("@numba.njit"):]
+        for column in columns(fx):
+            assert f"tab[i, {column}]" in body and (f", {column}]" in body.replace(f"tab[i, {column}]", "")), (fx.name, column)
+        for row in scratch(fx):
+            assert f"w[{row} + j]" in body or f"w[{row}:" in body, (fx.name, row)
+        for acc in accumulators(fx):
+            assert f"acc[row, {acc}]" in body, (fx.name, acc)

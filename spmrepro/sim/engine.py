@@ -21,7 +21,7 @@ from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .forces import N_GRAD, STRESS_KINDS, reflect_gradients
 from .guards import GuardError
 from .neighbours import fill_rows, make_ghosts
-from .pairloop import EffectSet, acc_rows, arguments, PACK_ARGS, RATES_ARGS, pair_loop
+from .pairloop import EffectSet, LoopInputs, acc_rows, assemble, new_outputs, pair_loop, values
 from .state import Box, State
 
 
@@ -116,8 +116,7 @@ class Engine:
         self.cnorm = physics.kernel.norm(2)
         self.effects = physics.effects
         self._loop = pair_loop(self.effects)
-        self._pack_args = arguments(PACK_ARGS, self.effects)
-        self._rates_args = arguments(RATES_ARGS, self.effects)
+        self._args = assemble(self.effects)  # the loop's arguments, as its terms declare them
         self._acc = np.empty((0, self._loop.N_ACC))  # the half-pair accumulator, reused while N holds
         self._neighbours = None
         self._ghosts = None  # of the last evaluation: its rows' extended indices refer to them
@@ -165,38 +164,35 @@ class Engine:
         n = s.n
         P = ph.eos.pressure(s.rho, s.u)
         cs2 = ph.eos.sound_speed2(s.rho, P)
-        arrays = dict(x_ext=x_ext, v=s.v, m=s.m, h=s.h, rho=s.rho, omega=s.omega, P=P, cs2=cs2, u=s.u, psi=s.psi,
-                      cnorm=self.cnorm, parent=ghosts.parent, flip=ghosts.flip, n_real=n, count=nl.count,
-                      start=nl.start, nbr=nl.nbr, kid=ph.kernel.kid, xi=ph.xi, gamma=ph.eos.gamma,
-                      alpha_v=ph.alpha[0], alpha_b=ph.alpha[1], alpha_u=ph.alpha[2])
+        inputs = LoopInputs(state=s, physics=ph, ghosts=ghosts, neighbours=nl, x_ext=x_ext, P=P, cs2=cs2,
+                            cnorm=self.cnorm)
         if fx.magnetic:
-            arrays["B"] = s.B
-            B2 = squared_norm(arrays["B"])
-            arrays["cf"] = np.sqrt(cs2 + B2 / s.rho)
+            inputs.B = s.B
+            B2 = squared_norm(inputs.B)
+            inputs.cf = np.sqrt(cs2 + B2 / s.rho)
             del B2
         else:
-            arrays["cf"] = np.sqrt(cs2)
+            inputs.cf = np.sqrt(cs2)
         del cs2
         n_ext = x_ext.shape[0]
-        tab = arrays["tab"] = self._buffer("tab", n_ext, self._loop.N_COL)
-        self._loop.pack(**{k: arrays[k] for k in self._pack_args})
-        c_h = float(arrays["cf"].max())
+        inputs.tab = self._buffer("tab", n_ext, self._loop.N_COL)
+        self._loop.pack(*values(self._args.pack_args, inputs))
+        c_h = float(inputs.cf.max())
         # the table holds positions, B and the speeds from here on: their arrays are released
-        del x_ext, arrays["x_ext"], arrays["cf"], arrays["cs2"]
-        arrays.pop("B", None)
-        arrays["partner"] = np.concatenate([np.arange(n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
+        del x_ext
+        inputs.x_ext = inputs.cf = inputs.cs2 = inputs.B = None
+        inputs.partner = np.concatenate([np.arange(n), np.where(ghosts.flip.any(axis=1), -1, ghosts.parent)])
         if fx.second_order:
-            grad = arrays["grad"] = self._buffer("grad", n_ext, N_GRAD)
-            self._loop.gradients(n, tab, nl.start, nl.count, nl.nbr, ph.kernel.kid, grad)
-            reflect_gradients(n, ghosts.parent, ghosts.flip, grad)
+            inputs.grad = self._buffer("grad", n_ext, N_GRAD)
+            (gradients,) = self._args.functions
+            self._loop.gradients(*values(gradients.args, inputs))
+            reflect_gradients(n, ghosts.parent, ghosts.flip, inputs.grad)
         if self._acc.shape[0] != acc_rows(n):
             self._acc = np.empty((acc_rows(n), self._loop.N_ACC))
-        arrays["acc"] = self._acc
-        out = dict(dv=np.empty((n, 2)), div_v=np.empty(n), vsig=np.empty(n),
-                   db=np.empty((n, 2)) if fx.magnetic else None, div_B=np.empty(n) if fx.magnetic else None,
-                   du=np.empty(n) if fx.adiabatic else None)
-        arrays.update(out)
-        self._loop.rates(**{k: arrays[k] for k in self._rates_args})
+        inputs.acc = self._acc
+        inputs.out = new_outputs(self.effects, n)
+        self._loop.rates(*values(self._args.rates_args, inputs))
+        out = {"db": None, "du": None, "div_B": None} | inputs.out  # the rates this set does not have are None
         if ph.gravity is not None:
             out["dv"] += ph.gravity.acceleration(s.x, s.t)
         out["dpsi"] = None

@@ -41,14 +41,14 @@ def _measured_compile_seconds() -> float | None:
 def compile_notice(physics) -> str | None:
     """A line to print if this run's kernels will be compiled: its generated pair loop (one per effect
     set, spmrepro.sim.pairloop) or the density solve has no numba cache yet in this environment."""
-    from . import density
+    from . import density, numba_cache
     from .pairloop import module_path
 
     path = module_path(physics.effects)
     cached = path.exists() and any(path.parent.glob(f"__pycache__/{path.stem}.*.nbi"))
     try:
-        cached = cached and bool(density._rows_and_density._cache._cache_file._load_index())
-    except (AttributeError, OSError):  # numba internals moved: judge by the pair loop alone
+        cached = cached and numba_cache.has_any_entry(density._rows_and_density)
+    except (numba_cache.CacheAPIChanged, OSError):  # judge by the pair loop alone
         pass
     if cached:
         return None

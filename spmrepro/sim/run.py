@@ -117,7 +117,7 @@ def config_digest(cfg: dict) -> str:
     return hashlib.sha256(yaml.safe_dump(physics_only, sort_keys=True).encode()).hexdigest()[:16]
 
 
-ENGINE_SOURCE = ("sim/*.py", "kernels.py", "tabulated_exp.py")  # what a run's bits depend on besides its scene
+ENGINE_SOURCE = ("sim/*.py", "sim/terms/*.py", "kernels.py", "tabulated_exp.py")  # what a run's bits depend on besides its scene
 
 
 @lru_cache(maxsize=1)
