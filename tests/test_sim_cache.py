@@ -7,7 +7,7 @@ the compiling process runs the first, the cache keeps the second, and with fastm
 different multiply-adds in the two, so the two processes would differ at 1e-16
 (docs/explanation/determinism.md). The density solve is therefore compiled without fastmath. The pair
 loops keep fastmath, and a set missing from the cache is compiled in a child process and every process
-loads it (sim/pairloop.py), which the test checks too: a template whose two copies round differently
+loads it (sim/pairloop.py), which the test checks too: a loop whose two copies round differently
 cannot split the processes.
 
 The scene has the cheapest effect set (central stress, hydrodynamics, isothermal: little to compile) with

@@ -1,8 +1,7 @@
 """The pair terms of the rates loop, one numba function per physical term (physics §5, §6, §7).
 
-`pairloop.py` assembles, for a scene's effect set, one pair loop from the term declarations of `terms/`,
-whose code calls the functions below; this module holds their arithmetic. Each function is compiled
-inline into the loop.
+The term modules of `terms/`, assembled by `pairloop.py` into a scene's pair loop, call the functions
+below; this module holds their arithmetic. Each function is compiled inline into the loop.
 Magnetic fields are HL units (no 4 pi).
 
 Notation (physics §3, §5.3, §6.6): e = (x_a - x_b)/r, F_a = dW/dr(r, h_a) <= 0,
@@ -23,10 +22,9 @@ import math
 
 import numba
 
-from . import terms
 from .riemann import alfven_field_star
+from .terms import STRESS_KINDS  # noqa: F401 (the stress treatments: the terms that declare one)
 
-STRESS_KINDS = terms.STRESS_KINDS  # the stress treatments: the terms that declare one
 C_SHOCK = 3.0  # [I02] first-order switch (physics §6.3)
 
 # gradient layout: d rho/dx, d rho/dy, dP/dx, dP/dy, dvx/dx, dvx/dy, dvy/dx, dvy/dy

@@ -449,7 +449,7 @@ def _phases(fx: EffectSet, loop: Assembly) -> dict[str, list[str]]:
     return {
         "table": [f"tab[i, {c.name}] = {c.pack}" for c in loop.columns],
         "functions": functions,
-        "load": code("load"),
+        "load": list(dict.fromkeys(code("load"))),  # a value two terms read of a is loaded once
         "init": [f"{s.local} = 0.0" for s in loop.sums],
         "gather": [f"w[{name}_B + j] = tab[b, {name}]" for name in loop.partner] + code("gather"),
         "solve": code("solve"),

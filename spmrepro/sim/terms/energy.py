@@ -9,6 +9,11 @@ side is HEAT_A, b's HEAT_B.
 from .term import F1, Arg, Column, PairSum, Term, lines
 
 
+# u in the table, for the terms that read it (the artificial stress's conduction)
+INTERNAL_ENERGY = Column("U", "u[a]")
+U = Arg("u", F1, lambda c: c.state.u)
+
+
 def _conduction(fx, *items):
     return items if fx.stress == "artificial" else ()
 
@@ -31,8 +36,8 @@ w[HEAT_B + j] = q - cond
 TERM = Term(
     "energy",
     needs=lambda fx: fx.adiabatic,
-    columns=lambda fx: _conduction(fx, Column("U", "u[a]")),
-    inputs=lambda fx: _conduction(fx, Arg("u", F1, lambda c: c.state.u)),
+    columns=lambda fx: _conduction(fx, INTERNAL_ENERGY),
+    inputs=lambda fx: _conduction(fx, U),
     partner=lambda fx: _conduction(fx, "U"),
     scratch=lambda fx: ("HEAT_A",) + _conduction(fx, "HEAT_B"),
     sums=lambda fx: (PairSum("HEAT", "heat", "HEAT_A", "HEAT_B" if fx.stress == "artificial" else "HEAT_A"),),
