@@ -3,12 +3,12 @@
 A `Term` is one physical term of the rates: what it packs into the per-particle table (`columns`, from
 the arrays `inputs`), what it reads of the partner (`partner`: table columns gathered into scratch rows
 NAME_B), its own scratch rows, its pair sums (`sums`), the arguments and outputs of the compiled loop it
-needs, and its code for each phase of the loop (`code`: phase name -> source lines). Any declaration
-may instead be a function of the effect set returning it, for a term whose form depends on another
-term (the Riemann stress with or without a field, the heat of each stress treatment).
+needs, compiled functions of its own (`functions`, placed before the pair loop), and its code for each
+phase of the loop (`code`: phase name -> source lines). Any declaration may instead be a function of the
+effect set returning it, for a term whose form depends on another term (the Riemann stress with or
+without a field, the heat of each stress treatment).
 
 The phases, in the order the loop runs them (the placeholders of pairloop.SKELETON):
-  functions  compiled functions of their own, before the pair loop (the gradients)
   load       particle a's values, before its row
   gather     partner values that are not table columns (the partner's gradients), after the table's
   solve      passes over a chunk of pairs before the pair terms (the Riemann problems)

@@ -1,5 +1,5 @@
-"""The xi correction (Borve; [I15] eq 7): dv_a/dt -= xi B_a sum_b m_b (B_a A_a + B_b A_b).e F-weighted,
-which removes the part of the magnetic force along B that is xi times its divergence error.
+"""The xi correction ([I15] eq 7, after Borve): dv_a/dt -= xi B_a sum_b m_b (B_a A_a + B_b A_b).e with
+A = F / (Omega rho^2), the magnetic force's term proportional to the discrete div B, taken off xi times.
 
 Its two forms (the generated module's XI_OWN_H, forces.xi_sums): the B_b part with grad W(h_b)
 ("symmetric", [NDS]) or with grad W(h_a) as printed ("paper"). xi itself multiplies the sum in the
