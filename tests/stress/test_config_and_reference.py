@@ -32,7 +32,7 @@ def _error(config) -> str:
 
 @pytest.mark.parametrize("change, expected", [
     (lambda c: c.update(results_dirr=c.pop("results_dir")), r"results_dirr: unknown key \(did you mean results_dir\?\)"),
-    (lambda c: c["linear"]["lines"].update(n_kk=c["linear"]["lines"].pop("n_k")), r"linear\.lines\.n_kk: unknown key \(did you mean n_k\?\)"),
+    (lambda c: c["linear"]["lines"].update(n_kk=c["linear"]["lines"].pop("n_k")), r"linear\.lines\.n_kk: unknown key \(did you mean linear\.lines\.n_k\?\)"),
     (lambda c: c["linear"]["beta_scan"].update(beta_min=10.0, beta_max=0.1), r"linear\.beta_scan\.beta_min: 10\.0 is greater than beta_max"),
     (lambda c: c["linear"]["lines"].update(k_min=1), r"linear\.lines\.k_min: 1 is greater than or equal to the maximum"),
     (lambda c: c["linear"]["beta_scan"].update(k_min=1.0), r"linear\.beta_scan\.k_min"),
