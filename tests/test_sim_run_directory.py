@@ -10,29 +10,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
-from click.testing import CliRunner
 
-from spmrepro.cli import cli
 from spmrepro.sim import run
 from spmrepro.sim.run import RunInterrupted, read_status, run_scene
 from spmrepro.sim.scene import build_scene
-from test_sim_cli import SCENE
+from test_sim_cli import SCENE, simulate, write_scene
 
 SPMREPRO = str(Path(sys.executable).parent / "spmrepro")
 # ~1500 steps of 1-6 ms: long enough to be stepping when the signal comes, short enough to run again
 LONG = dict(SCENE, run={"t_end": 1000.0, "max_steps": 1500, "checkpoint_every": 50, "snapshot_every": 500})
 STARTUP = 300.0   # seconds to wait for the first checkpoint (a cold numba cache compiles for about a minute)
-
-
-def write_scene(tmp_path, scene, name="scene.yaml"):
-    path = tmp_path / name
-    path.write_text(yaml.safe_dump(scene))
-    return path
-
-
-def simulate(*args):
-    return CliRunner().invoke(cli, ["simulate", *map(str, args), "--no-progress"])
 
 
 def _default_signal_dispositions():
@@ -170,6 +157,12 @@ def test_a_signal_during_set_up_ends_at_once_with_nothing_to_resume(tmp_path, mo
     assert "no checkpoint to resume from" in status["message"]
 
 
+def held_files(out):
+    """The run directory's files but the atomic-write temporaries of the live run, which come and go as it
+    writes a checkpoint."""
+    return {p.name: p.read_bytes() for p in out.iterdir() if p.is_file() and not p.name.startswith(".")}
+
+
 def test_a_live_run_holds_its_directory(tmp_path):
     """A second simulate into the directory of a live one is refused in one line, exit 2, touching nothing;
     once the holder is dead (SIGKILL: no handler runs) the directory is free again."""
@@ -177,7 +170,7 @@ def test_a_live_run_holds_its_directory(tmp_path):
     first = start(write_scene(tmp_path, LONG), out)
     try:
         wait_until_stepping(first, out)
-        before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+        before = held_files(out)
         other = dict(SCENE, physics=dict(SCENE["physics"], xi=0.5))
         second = subprocess.run([SPMREPRO, "simulate", str(write_scene(tmp_path, other, "other.yaml")), "-o", str(out),
                                  "--no-progress"], capture_output=True, text=True, timeout=120)
@@ -185,7 +178,7 @@ def test_a_live_run_holds_its_directory(tmp_path):
         assert second.returncode == 2
         assert second.stderr == (f"spmrepro: error: --output: {out} is held by a running spmrepro simulate "
                                  f"(pid {first.pid}); wait for it to end or choose another --output\n")
-        after = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+        after = held_files(out)
         assert after.keys() == before.keys() and after["status.json"] == before["status.json"]
         assert json.loads(after["status.json"])["state"] == "running"
         first.send_signal(signal.SIGKILL)
