@@ -182,7 +182,7 @@ def test_the_fastmath_loops_call_only_inlined_functions(effects):
 
 def test_every_effect_set_is_enumerated_once():
     sets = all_effect_sets()
-    assert len(sets) == len({fx.name for fx in sets}) == 56
+    assert len(sets) == len({fx.name for fx in sets}) == 70
 
 
 @pytest.mark.parametrize("effects", all_effect_sets(), ids=lambda fx: fx.name)
@@ -216,7 +216,7 @@ def test_the_generated_sources_are_the_recorded_ones():
     print(json.dumps(source_digests(), indent=1, sort_keys=True))' > tests/data/pairloop_sources.json"""
     recorded = json.loads((Path(__file__).parent / "data" / "pairloop_sources.json").read_text())
     changed = [name for name, digest in source_digests().items() if recorded.get(name) != digest]
-    assert not changed and len(recorded) == 56, changed
+    assert not changed and len(recorded) == 70, changed
 
 
 def test_a_term_declares_what_its_code_reads():

@@ -11,6 +11,7 @@ import yaml
 from ..errors import InputError
 
 FIELDS = ("x", "v", "B", "rho", "P", "u", "psi", "h", "m", "div_B_error")
+OPTIONAL = ("alpha",)  # written only by the runs whose physics has it
 
 
 class Snapshot(dict):
@@ -68,7 +69,7 @@ def load_snapshot(path) -> Snapshot:
         raise InputError(f"snapshot: file not found: {path}")
     try:
         with np.load(path, allow_pickle=False) as data:
-            snap = Snapshot({k: data[k] for k in FIELDS})
+            snap = Snapshot({k: data[k] for k in FIELDS + tuple(k for k in OPTIONAL if k in data.files)})
             snap.t = float(data["t"])
             snap.steps = int(data["step"])
             snap.scene = yaml.safe_load(str(data["scene"]))

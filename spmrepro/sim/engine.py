@@ -23,6 +23,7 @@ from .guards import GuardError
 from .neighbours import fill_rows, make_ghosts
 from .pairloop import EffectSet, LoopInputs, acc_rows, assemble, new_outputs, pair_loop, values
 from .state import Box, State
+from .terms.viscosity_switch import ViscositySwitch
 
 
 XI_FORMS = ("symmetric", "paper")
@@ -52,6 +53,7 @@ class Physics:
     gravity: TanhGravity | None = None
     drag: Drag | None = None
     alpha: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    viscosity_switch: ViscositySwitch | None = None
     courant: float = 0.3
     force_factor: float = 0.25
     density_tolerance: float = 1e-4
@@ -62,6 +64,8 @@ class Physics:
             raise InputError(f"physics.stress: {self.stress!r} is not one of {', '.join(STRESS_KINDS)}")
         if self.cleaning is not None and not self.magnetic:
             raise InputError("physics.cleaning: needs a magnetic field (initial.magnetic_field)")
+        if self.viscosity_switch is not None and self.stress != "artificial":
+            raise InputError(f"physics.viscosity_switch: needs physics.stress: artificial, not {self.stress!r}")
         if self.xi_form not in XI_FORMS:
             raise InputError(f"physics.xi_form: {self.xi_form!r} is not one of {', '.join(XI_FORMS)}")
         if not 0.0 <= self.xi <= 1.0:
@@ -79,7 +83,8 @@ class Physics:
         xi = self.magnetic and self.xi != 0.0
         return EffectSet(stress=self.stress, second_order=self.stress == "riemann" and self.second_order,
                          magnetic=self.magnetic, xi=xi, xi_own_h=not xi or self.xi_form == "symmetric",
-                         cleaning=self.cleaning is not None, adiabatic=self.eos.adiabatic)
+                         cleaning=self.cleaning is not None, adiabatic=self.eos.adiabatic,
+                         viscosity_switch=self.viscosity_switch is not None)
 
 
 @dataclass
@@ -87,7 +92,7 @@ class Rates:
     """Time derivatives and per-particle by-products of one evaluation (real particles only).
 
     db and div_B exist only with a magnetic field, du only with the energy equation, dpsi only with
-    cleaning; otherwise they are None.
+    cleaning, dalpha only with the viscosity switch; otherwise they are None.
     """
 
     dv: np.ndarray
@@ -101,6 +106,7 @@ class Rates:
     c_h: float
     neighbours: float
     density_iterations: int
+    dalpha: np.ndarray | None = None
 
 
 class Engine:
@@ -174,6 +180,7 @@ class Engine:
         else:
             inputs.cf = np.sqrt(cs2)
         del cs2
+        c_f = inputs.cf if ph.viscosity_switch is not None else None  # the switch's decay rate reads it
         n_ext = x_ext.shape[0]
         inputs.tab = self._buffer("tab", n_ext, self._loop.N_COL)
         self._loop.pack(*values(self._args.pack_args, inputs))
@@ -199,6 +206,8 @@ class Engine:
         if ph.cleaning is not None:
             out["dpsi"] = ph.cleaning.dpsi_dt(s.psi, c_h, s.h, out["div_B"], out["div_v"])
             np.maximum(out["vsig"], c_h, out=out["vsig"])
+        if ph.viscosity_switch is not None:
+            out["dalpha"] = ph.viscosity_switch.dalpha_dt(s.alpha, ph.alpha[0], s.h, c_f, out["div_v"])
         return Rates(**out, P=P, c_h=c_h, neighbours=nl.mean_count, density_iterations=iterations)
 
     def _buffer(self, name: str, rows: int, cols: int) -> np.ndarray:
@@ -244,8 +253,8 @@ class Engine:
         return dt
 
     def _evolved(self, r: Rates) -> dict[str, np.ndarray]:
-        """The evolved variables this effect set integrates, with their rates: v, and b, u, psi if present."""
-        rates = {"v": r.dv, "b": r.db, "u": r.du, "psi": r.dpsi}
+        """The evolved variables this effect set integrates, with their rates: v, and b, u, psi, alpha if present."""
+        rates = {"v": r.dv, "b": r.db, "u": r.du, "psi": r.dpsi, "alpha": r.dalpha}
         return {q: rate for q, rate in rates.items() if rate is not None}
 
     def guard(self) -> None:

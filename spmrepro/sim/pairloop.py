@@ -2,7 +2,7 @@
 
 `EffectSet` names what the pair loop computes: the stress treatment, second-order reconstruction,
 whether there is a magnetic field (then induction, div B, magnetic stress), the xi correction and its
-form, Dedner cleaning and the energy equation. Each physical term is a module of `terms/` that declares
+form, Dedner cleaning, the energy equation and the artificial stress's viscosity switch. Each physical term is a module of `terms/` that declares
 what it packs into the per-particle table, what it reads of the partner, its scratch rows, its pair sums,
 its arguments and its code for each phase of the loop (terms/term.py). `assemble(effects)` takes the
 terms the set selects, in `terms.TERMS` order, and derives from them the table's columns, the scratch
@@ -67,6 +67,7 @@ class EffectSet:
     xi_own_h: bool = True          # its B_b part with grad W(h_b) ("symmetric") or grad W(h_a) ("paper")
     cleaning: bool = False         # Dedner psi (magnetic only)
     adiabatic: bool = True         # the energy equation
+    viscosity_switch: bool = False # artificial only: each particle's own alpha (terms/viscosity_switch.py)
 
     def __post_init__(self):
         if self.stress not in terms.STRESS_KINDS:
@@ -75,13 +76,16 @@ class EffectSet:
             raise ValueError("second_order needs the riemann stress")
         if not self.magnetic and (self.xi or self.cleaning):
             raise ValueError("xi and cleaning need a magnetic field")
+        if self.viscosity_switch and self.stress != "artificial":
+            raise ValueError("viscosity_switch needs the artificial stress")
         if not self.xi and not self.xi_own_h:
             raise ValueError("xi_own_h is meaningless without xi")
 
     @property
     def name(self) -> str:
         """Readable key: e.g. riemann2-mhd-xi-clean-adiabatic, central-hydro-isothermal."""
-        parts = [self.stress + ("2" if self.second_order else ""), "mhd" if self.magnetic else "hydro"]
+        parts = [self.stress + ("2" if self.second_order else "") + ("-switch" if self.viscosity_switch else ""),
+                 "mhd" if self.magnetic else "hydro"]
         if self.xi:
             parts.append("xi" if self.xi_own_h else "xipaper")
         if self.cleaning:
@@ -94,7 +98,7 @@ class EffectSet:
 
 
 def all_effect_sets() -> list[EffectSet]:
-    """Every effect set EffectSet allows (56)."""
+    """Every effect set EffectSet allows (70)."""
     out = []
     for stress in terms.STRESS_KINDS:
         for second_order in (False, True) if stress == "riemann" else (False,):
@@ -103,7 +107,9 @@ def all_effect_sets() -> list[EffectSet]:
                 for (xi, xi_own_h) in xi_forms:
                     for cleaning in (False, True) if magnetic else (False,):
                         for adiabatic in (False, True):
-                            out.append(EffectSet(stress, second_order, magnetic, xi, xi_own_h, cleaning, adiabatic))
+                            for switch in (False, True) if stress == "artificial" else (False,):
+                                out.append(EffectSet(stress, second_order, magnetic, xi, xi_own_h, cleaning,
+                                                     adiabatic, switch))
     return out
 
 

@@ -9,7 +9,8 @@ masses M set by initial.density, times T set by the sound speed or pressure; B G
                     B (N, 2) magnetic field, Gaussian units (zero for a run without a field)
                     rho (N,) density [M/L^2]; P (N,) pressure [M/T^2]; u (N,) specific internal energy
                       [L^2/T^2] (isothermal runs: 0); h (N,) smoothing length [L]; omega (N,) the grad-h
-                      factor (physics §4); m (N,) particle mass [M]
+                      factor (physics §4); m (N,) particle mass [M]; alpha (N,) the viscosity switch's
+                      coefficient (only with physics.viscosity_switch)
                     psi (N,) divergence-cleaning field (physics §7), Heaviside-Lorentz units (B / sqrt(4 pi)
                       times a speed; 0 without cleaning)
                     div_B_error (N,) h |div B| / |B| (0 where B = 0)
@@ -418,7 +419,8 @@ def run_scene(scene: Scene, output: Path, resume: bool = False, progress: bool |
     rates = None
     if resume:   # read before the lock: a bad checkpoint is bad input, and changes nothing (written atomically)
         fx = scene.physics.effects
-        needs = ("db", "div_B") * fx.magnetic + ("du",) * fx.adiabatic + ("dpsi",) * fx.cleaning
+        needs = (("db", "div_B") * fx.magnetic + ("du",) * fx.adiabatic + ("dpsi",) * fx.cleaning
+                 + ("dalpha",) * fx.viscosity_switch)
         scene.state, rates, history = load_checkpoint(output / CHECKPOINT, digest, like=scene.state, needs=needs)
     with _Signals() as signals, hold(output):
         cleared = False   # whether what the directory holds is this run's (its checkpoint, if any)
@@ -466,6 +468,7 @@ def _snapshot_arrays(scene: Scene, engine: Engine, history: list[dict]) -> dict:
     """What snapshot.npz and the snapshots/ series hold (the module docstring lists it)."""
     s, r = engine.state, engine.rates
     return dict(x=s.x, v=s.v, B=hl_to_gauss(s.B), rho=s.rho, P=r.P, u=s.u, psi=s.psi, h=s.h, omega=s.omega, m=s.m,
+                **({} if s.alpha is None else {"alpha": s.alpha}),
                 div_B_error=engine.div_B_error(), t=s.t, step=s.step,
                 scene=yaml.safe_dump(scene.resolved, sort_keys=False), config_digest=config_digest(scene.config),
                 **_history_arrays(history))

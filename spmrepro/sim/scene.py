@@ -29,6 +29,7 @@ from ..errors import InputError
 from ..kernels import get_kernel
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .engine import Physics
+from .terms.viscosity_switch import ViscositySwitch
 from .state import BOUNDARY_KINDS, Box, State, gauss_to_hl, lattice_positions, particle_state
 
 SCHEMA_FILE = importlib.resources.files(__package__) / "scene.schema.yaml"
@@ -243,6 +244,7 @@ def _physics(r: dict) -> Physics:
         gravity=TanhGravity(ph["gravity"]["g0"], ph["gravity"]["scale"]) if _on(ph["gravity"]) else None,
         drag=None if ph["drag"] is False or ph["drag"] is None else Drag(ph["drag"]),
         alpha=tuple(float(a) for a in ph["alpha"]),
+        viscosity_switch=ViscositySwitch(**ph["viscosity_switch"]) if _on(ph["viscosity_switch"]) else None,
         courant=r["run"]["courant"],
         force_factor=r["run"]["force_factor"],
     )
@@ -351,6 +353,8 @@ def _initial_state(r: dict, box: Box, physics: Physics, positions=None) -> State
     if _on(pulse):
         width = pulse["width_h"] * h0 if "width_h" in pulse else pulse["width"]
         state.v[:, 0] += pulse["amplitude"] * np.exp(-(((state.x[:, 0] - pulse["centre"]) / width) ** 2))
+    if physics.viscosity_switch is not None:
+        state.alpha = physics.viscosity_switch.initial(state.n)
     return state
 
 

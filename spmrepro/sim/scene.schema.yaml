@@ -194,6 +194,26 @@ properties:
         minItems: 3
         maxItems: 3
         default: [1.0, 1.0, 1.0]
+      viscosity_switch:
+        description: >
+          The Morris & Monaghan viscosity switch of the `artificial` stress: each particle's own α, driven
+          towards alpha[0] by compression (−div v > 0) and decaying to alpha_min elsewhere (physics §5.4).
+          `viscosity_switch: {}` switches it on with the defaults.
+        $ref: "#/$defs/switch"
+        additionalProperties: false
+        default: false
+        properties:
+          alpha_min:
+            description: The floor α decays to, and every particle's α at the start.
+            type: number
+            minimum: 0.0
+            default: 0.1
+          decay:
+            description: >
+              Decay rate: α relaxes to alpha_min over the time τ = h/(decay·c_f), c_f the particle's fast speed.
+            type: number
+            exclusiveMinimum: 0.0
+            default: 0.1
     notes: >
       Without `initial.magnetic_field` (here or in `initial.left`/`initial.right`) the run is hydrodynamics:
       the engine compiles its pair loop without any magnetic term. The set of terms a run uses is written

@@ -76,7 +76,8 @@ class State:
     """Evolved and derived per-particle arrays (N rows), plus time and step count.
 
     Evolved: x (N,2), v (N,2), b = B/rho (N,2, HL units), u (N,) specific internal energy (adiabatic
-    runs; zeros otherwise), psi (N,) cleaning field (zeros without cleaning).
+    runs; zeros otherwise), psi (N,) cleaning field (zeros without cleaning), alpha (N,) the viscosity
+    coefficient of the artificial stress's switch (None without it).
     Derived by the density solve: rho, h, omega (grad-h factor, physics §4).
     """
 
@@ -89,6 +90,7 @@ class State:
     psi: np.ndarray
     rho: np.ndarray
     omega: np.ndarray
+    alpha: np.ndarray | None = None
     t: float = 0.0
     step: int = 0
 
@@ -102,7 +104,8 @@ class State:
         return self.rho[:, None] * self.b
 
     def arrays(self) -> dict[str, np.ndarray]:
-        return {f.name: getattr(self, f.name) for f in fields(self) if f.name not in ("t", "step")}
+        return {f.name: getattr(self, f.name) for f in fields(self)
+                if f.name not in ("t", "step") and getattr(self, f.name) is not None}
 
     def copy(self) -> "State":
         return State(**{k: a.copy() for k, a in self.arrays().items()}, t=self.t, step=self.step)

@@ -6,7 +6,7 @@ set's loop from the terms the set selects (`selected`); a term's code may use wh
 TERMS computes.
 """
 from . import (artificial, central, cleaning, energy, field_dissipation, kernel_means, magnetic, pressure,
-               reconstruction, riemann, standard_force, xi)
+               reconstruction, riemann, standard_force, viscosity_switch, xi)
 from .term import Arg, Column, Function, LoopInputs, PairSum, Term
 
 TERMS: tuple[Term, ...] = (
@@ -16,6 +16,7 @@ TERMS: tuple[Term, ...] = (
     standard_force.TERM,
     kernel_means.TERM,
     central.TERM,
+    viscosity_switch.TERM,
     artificial.TERM,
     reconstruction.TERM,
     riemann.TERM,

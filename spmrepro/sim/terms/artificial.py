@@ -15,8 +15,9 @@ v_sig = 0.5 * (fast_speed_along(cs2a, bax, bay, ex, ey, rhoa)
 """
     else:
         v_sig = "v_sig = 0.5 * (cfa + w[CF_B + j])\n"
-    viscosity = """
-visc = artificial_viscosity(alpha_v, v_sig, vdote, rhobar, fbar)
+    alpha = "alpha_ab" if fx.viscosity_switch else "alpha_v"  # the pair's coefficient (viscosity_switch.py)
+    viscosity = f"""
+visc = artificial_viscosity({alpha}, v_sig, vdote, rhobar, fbar)
 pfx = stdx + visc * ex
 pfy = stdy + visc * ey
 """
