@@ -146,8 +146,11 @@ properties:
 
 $defs:
   stress:
+    description: >
+      A stress treatment of the atlas (spmrepro/atlas/treatment.py): physics.stress, or artificial-switch,
+      the artificial stress with physics.viscosity_switch at its defaults.
     type: string
-    enum: [central, artificial, riemann]
+    enum: [central, artificial, artificial-switch, riemann]
   kernel:
     type: string
     enum: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]

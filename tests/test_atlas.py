@@ -11,7 +11,10 @@ from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, snakema
 from spmrepro.atlas.linear import lattice_neighbours, worst_errors
 from spmrepro.atlas.pareto import pareto_front
 from spmrepro.atlas.pulse import convergence_order, pulse_runs, relative_l1, run_overrides
-from spmrepro.atlas.report import BEGIN, END, comparison_sentence, recommendation_table
+from spmrepro.atlas.report import BEGIN, END, comparison_sentence, pulse_lines, recommendation_table
+from spmrepro.atlas.treatment import TREATMENTS, overrides, treatment
+from spmrepro.config import load_schema
+from spmrepro.errors import InputError
 from spmrepro.experiments.isolated_wave import exact_velocity
 from spmrepro.experiments.snapshot import Snapshot
 
@@ -79,6 +82,52 @@ def test_pulse_runs_are_the_product_times_the_resolutions():
     assert "particles.lattice=[200, 4]" in sets and "box.hi=[1.0, 0.02]" in sets
     # 3 x t_end c_f / (0.3 h): c_f = sqrt(21) at beta = 0.1, h = 1.2 dx = 0.012
     assert f"run.max_steps={math.ceil(3 * 0.4 * math.sqrt(21) / (0.3 * 1.2 * 0.01))}" in sets
+
+
+def test_each_stress_label_sets_its_scene_and_reads_back_from_the_built_scene():
+    """label -> --set assignments -> a scene built from them -> the run's resolved scene (as summary.json
+    stores it) -> the same label; artificial-switch is artificial with the switch at its defaults."""
+    from spmrepro.atlas.probe import probe_scene
+    from spmrepro.sim.scene import build_scene
+
+    assert overrides("artificial") == ["physics.stress=artificial"]
+    assert overrides("artificial-switch") == ["physics.stress=artificial", "physics.viscosity_switch={}"]
+    for label in TREATMENTS:
+        scene = build_scene(probe_scene("config/scenes/isolated-wave.yaml", "quintic", 1.2, label, 8))
+        assert scene.physics.stress == label.removesuffix("-switch")
+        assert (scene.physics.viscosity_switch is not None) == (label == "artificial-switch")
+        stored = Snapshot()
+        stored.scene = json.loads(json.dumps(scene.resolved))
+        assert treatment(stored) == label
+    odd = Snapshot()
+    odd.scene = {"physics": {"stress": "artificial", "viscosity_switch": {"alpha_min": 0.05}}}
+    with pytest.raises(InputError, match="none of the atlas's treatments"):
+        treatment(odd)
+
+
+def test_stress_labels_are_the_config_schema_and_the_existing_run_ids_keep_their_settings():
+    schema = load_schema()
+    assert schema["$defs"]["stress"]["enum"] == list(TREATMENTS)
+    spec = {**PULSE, "configurations": [{"kernel": ["quintic"], "h_over_dx": [1.2], "xi": [0.5],
+                                         "stress": ["artificial", "artificial-switch"], "beta": [0.1]}]}
+    runs = pulse_runs(spec)
+    assert sorted(runs) == ["quintic_h1.2_xi0.5_artificial-switch_beta0.1_n100",
+                            "quintic_h1.2_xi0.5_artificial-switch_beta0.1_n200",
+                            "quintic_h1.2_xi0.5_artificial_beta0.1_n100", "quintic_h1.2_xi0.5_artificial_beta0.1_n200"]
+    plain = run_overrides(spec, runs["quintic_h1.2_xi0.5_artificial_beta0.1_n200"])
+    switched = run_overrides(spec, runs["quintic_h1.2_xi0.5_artificial-switch_beta0.1_n200"])
+    assert plain[2:5] == ["physics.xi=0.5", "physics.stress=artificial", "initial.magnetic_field.beta=0.1"]
+    assert switched == plain[:4] + ["physics.viscosity_switch={}"] + plain[4:]
+
+
+def test_the_report_names_each_treatment_by_its_scene_settings():
+    rows = [{"part": "pulse", "kernel": "quintic", "h_over_dx": 1.2, "xi": 0.5, "beta": 0.1, "stress": stress,
+             "columns": 80, "value": 0.5, "unstable": False, "step_seconds": 1.0, "wall_seconds": 2.0,
+             "max_rss_mb": 100.0, "particles": 640, "steps": 200} for stress in ("artificial-switch", "artificial")]
+    text = "\n".join(pulse_lines(rows, 0.01))
+    assert ("artificial `physics.stress=artificial`; "
+            "artificial-switch `physics.stress=artificial physics.viscosity_switch={}`.") in text
+    assert "central" not in text
 
 
 def _linear(entries):

@@ -2,6 +2,7 @@
 
 Modules, one concept each:
   linear    phase-velocity errors of the linear analysis (eq 19) per kernel, h, xi, beta
+  treatment the stress treatments compared, by label: their scene settings, and a run's label from its scene
   probe     the engine's measured cost per (kernel, h, stress): neighbours, seconds per particle-step
   pulse     the fixed-width pulse: scene overrides, the L1 error against d'Alembert, convergence order
   pareto    the Pareto front of (cost, error) points

@@ -12,6 +12,7 @@ from pathlib import Path
 import click
 
 from ..errors import InputError
+from .treatment import TREATMENTS
 
 
 def _spec(text) -> dict:
@@ -58,8 +59,8 @@ def linear_command(spec, output):
 
 @atlas.command("probe", short_help="The engine's measured cost of every kernel and h.")
 @_spec_option
-@click.option("--stress", required=True, type=click.Choice(["central", "artificial", "riemann"]),
-              help="The engine's stress to time.")
+@click.option("--stress", required=True, type=click.Choice(list(TREATMENTS)),
+              help="The engine's stress treatment to time (artificial-switch: artificial with the viscosity switch).")
 @_output_option
 def probe_command(spec, stress, output):
     """Measured neighbours and seconds per particle-step of every (kernel, h) of accuracy_cost.probe (1 thread)."""

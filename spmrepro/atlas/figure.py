@@ -4,7 +4,7 @@
          (kernel, h, xi) against the engine's measured seconds per particle-step, one panel column per beta
          region pair; unstable configurations (omega^2 < 0) drawn as crosses on the top edge, not as errors.
 (c)      The fixed-width pulse: relative L1 error against the wall seconds of the step loop, one marker
-         per run (configuration x resolution).
+         per run (configuration x resolution); the marker's shape is the stress treatment.
 (d)      Convergence: E against dx per configuration, with the measured order in the legend.
 Each scatter panel draws its Pareto front (no configuration is both cheaper and more accurate) and
 labels the configurations on it.
@@ -19,7 +19,7 @@ from ..figures.style import KERNEL_COLOURS, KERNEL_LABELS, figure, panel_letter,
 from .pareto import pareto_front
 
 XI_MARKERS = {1.0: "o", 0.5: "s"}
-STRESS_MARKERS = {"central": None, "artificial": "^", "riemann": "D"}
+STRESS_MARKERS = {"central": None, "artificial": "^", "artificial-switch": "v", "riemann": "D"}
 
 
 def _label(r, with_stress=False):
@@ -96,7 +96,7 @@ def draw(rows, outputs, threshold=0.01):
         ls = "-" if key[2] == 1.0 else "--"
         ax.plot([r["dx"] for r in runs], [r["value"] for r in runs], ls, marker=STRESS_MARKERS[key[3]] or ".",
                 color=KERNEL_COLOURS[key[0]], ms=3, lw=0.8,
-                label=f"{KERNEL_LABELS[key[0]]} {key[1]:g} xi{key[2]:g} {key[3][:4]} b{key[4]:g}: p = "
+                label=f"{KERNEL_LABELS[key[0]]} {key[1]:g} xi{key[2]:g} {key[3]} b{key[4]:g}: p = "
                       + ("n/a" if order is None else f"{order:.2f}"))
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -106,5 +106,6 @@ def draw(rows, outputs, threshold=0.01):
         ax.legend(fontsize=4.5, ncol=1, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     panel_letter(ax, "f", "convergence of the pulse, measured order p")
     fig.suptitle("What accuracy costs: open markers xi = 1, filled xi = 1/2, colour = kernel; "
-                 "pulse: triangles artificial, diamonds riemann stress; x = unstable (omega^2 < 0)", fontsize=8)
+                 "pulse: triangles artificial stress (pointing down: with the viscosity switch), diamonds riemann; "
+                 "x = unstable (omega^2 < 0)", fontsize=8)
     save(fig, outputs)

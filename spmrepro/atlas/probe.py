@@ -1,8 +1,9 @@
 """The engine's own cost of one configuration: neighbours per particle and seconds per particle-step.
 
 A probe builds the scene (by default the isolated-wave scene) on an n x n lattice in a periodic box
-with the configuration's kernel, h/dx and stress treatment, takes one step outside the timing (numba
-compilation or cache load, first allocations), then times `steps` steps `repeats` times:
+with the configuration's kernel, h/dx and stress treatment (spmrepro/atlas/treatment.py), takes one step
+outside the timing (numba compilation or cache load, first allocations), then times `steps` steps `repeats`
+times:
 
     seconds per particle-step = wall seconds of the step loop / (particles x steps)     (median of repeats)
 
@@ -20,12 +21,13 @@ import numba
 
 from ..sim.engine import Engine
 from ..sim.scene import apply_overrides, build_scene, read_scene_yaml
+from .treatment import overrides
 
 
 def probe_scene(scene_file, kernel, h_over_dx, stress, n):
     """The scene config of one probe: `scene_file` on an n x n lattice of unit spacing 1/n."""
     cfg = read_scene_yaml(scene_file)
-    return apply_overrides(cfg, [f"kernel={kernel}", f"h_fact={h_over_dx}", f"physics.stress={stress}",
+    return apply_overrides(cfg, [f"kernel={kernel}", f"h_fact={h_over_dx}", *overrides(stress),
                                  "box.lo=[-0.5, -0.5]", "box.hi=[0.5, 0.5]", "box.boundary=[periodic, periodic]",
                                  f"particles.lattice=[{n}, {n}]"])
 

@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from ..experiments.isolated_wave import run_measures
+from .treatment import overrides
 
 CHOICES = ("kernel", "h_over_dx", "xi", "stress", "beta")
 COURANT = 0.3      # the scenes' run.courant default (spmrepro/sim/scene.py)
@@ -54,12 +55,12 @@ def step_cap(spec: dict, run: dict) -> int:
 
 
 def run_overrides(spec: dict, run: dict) -> list[str]:
-    """The scene's `--set` assignments of one run (see module doc)."""
+    """The scene's `--set` assignments of one run (see module doc; its stress label: spmrepro/atlas/treatment.py)."""
     half, rows, n = float(spec["half_length"]), int(spec["rows"]), int(run["columns"])
     dx = 2.0 * half / n
     pulse = {"amplitude": spec["amplitude"], "width": spec["width"], "centre": 0.0}
     return [f"kernel={run['kernel']}", f"h_fact={run['h_over_dx']}", f"physics.xi={run['xi']}",
-            f"physics.stress={run['stress']}", f"initial.magnetic_field.beta={run['beta']}",
+            *overrides(run["stress"]), f"initial.magnetic_field.beta={run['beta']}",
             f"box.lo=[{-half!r}, {-0.5 * rows * dx!r}]", f"box.hi=[{half!r}, {0.5 * rows * dx!r}]",
             f"particles.lattice=[{n}, {rows}]", f"initial.pulse={json.dumps(pulse)}", f"run.t_end={spec['t_end']}",
             f"run.max_steps={step_cap(spec, run)}"]

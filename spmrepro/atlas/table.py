@@ -2,7 +2,8 @@
 
 Columns (empty where a column does not apply to the row's part):
   part               linear | pulse | order
-  kernel, h_over_dx, xi, beta, stress, columns (the pulse's lattice columns N), dx
+  kernel, h_over_dx, xi, beta, stress, columns (the pulse's lattice columns N), dx; stress is the treatment's
+                     label: central, artificial, artificial-switch or riemann (spmrepro/atlas/treatment.py)
   mode, region       linear rows: slow | fast; long | k<=0.25 | k<=0.5 (spmrepro/atlas/linear.py)
   measure, value     phase_error (worst |c_num/c_exact - 1|), l1_relative (the pulse's E,
                      spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions)
@@ -32,6 +33,7 @@ from ..errors import InputError
 from ..experiments.snapshot import Snapshot, load_snapshot
 from .linear import lattice_neighbours
 from .pulse import convergence_order, relative_l1
+from .treatment import treatment
 
 GROWTH_LIMIT = 2.0   # a linear wave never exceeds its initial amplitude A by this factor: max|v| > 2A is a blow-up
 COLUMNS = ["part", "kernel", "h_over_dx", "xi", "beta", "stress", "columns", "dx", "mode", "region", "measure",
@@ -67,7 +69,7 @@ def pulse_run(summary: dict) -> tuple[dict, float | None]:
     scene = Snapshot()
     scene.scene = summary["scene"]
     run = {"kernel": scene.kernel, "h_over_dx": float(scene.setting("h_fact")), "xi": scene.xi,
-           "stress": scene.setting("physics.stress"), "columns": int(scene.setting("particles.lattice")[0])}
+           "stress": treatment(scene), "columns": int(scene.setting("particles.lattice")[0])}
     return run, scene.beta
 
 

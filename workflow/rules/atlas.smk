@@ -9,6 +9,7 @@
 #   atlas_report   <results>/accuracy_cost.md             the generated page: sentences, recommendation table
 # and, for the report, rule accuracy_cost_table (report.smk): <results>/accuracy_cost.html.
 from spmrepro.atlas.pulse import pulse_runs
+from spmrepro.atlas.treatment import TREATMENTS
 
 ATLAS = config.get("accuracy_cost")
 ATLAS_SPEC = json.dumps(ATLAS, sort_keys=True) if ATLAS else "{}"
@@ -38,7 +39,7 @@ rule atlas_linear:
 rule atlas_probe:
     input:
         scene=ATLAS["probe"]["scene"] if ATLAS else [],
-        code=ATLAS_CODE + ENGINE_CODE + code("atlas/probe.py"),
+        code=ATLAS_CODE + ENGINE_CODE + code("atlas/probe.py", "atlas/treatment.py"),
     output:
         results_path("atlas/probe-{stress}.json"),
     message:
@@ -46,7 +47,7 @@ rule atlas_probe:
     params:
         spec=ATLAS_SPEC,
     wildcard_constraints:
-        stress="central|artificial|riemann",
+        stress="|".join(TREATMENTS),
     log:
         results_path("logs/atlas_probe/{stress}.log"),
     benchmark:
@@ -89,8 +90,8 @@ rule atlas_table:
         probes=[results_path(f"atlas/probe-{s}.json") for s in (ATLAS["probe"]["stress"] if ATLAS else [])],
         runs=[results_path(f"atlas/pulse/{run}/summary.json") for run in ATLAS_RUNS],
         benchmarks=[results_path(f"benchmarks/atlas_pulse/{run}.tsv") for run in ATLAS_RUNS],
-        code=ATLAS_CODE + code("atlas/table.py", "atlas/pulse.py", "atlas/linear.py", "experiments/isolated_wave.py",
-                               "experiments/snapshot.py"),
+        code=ATLAS_CODE + code("atlas/table.py", "atlas/pulse.py", "atlas/treatment.py", "atlas/linear.py",
+                               "experiments/isolated_wave.py", "experiments/snapshot.py"),
     output:
         results_path("accuracy_cost.csv"),
     message:
@@ -127,7 +128,7 @@ rule atlas_figure:
 rule atlas_report:
     input:
         table=results_path("accuracy_cost.csv"),
-        code=ATLAS_CODE + code("atlas/report.py", "atlas/table.py"),
+        code=ATLAS_CODE + code("atlas/report.py", "atlas/table.py", "atlas/treatment.py"),
     output:
         results_path("accuracy_cost.md"),
     message:
