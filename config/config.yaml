@@ -103,7 +103,7 @@ accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accura
     scene: config/scenes/isolated-wave.yaml
     kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]
     h_over_dx: [1.0, 1.2, 1.5]
-    stress: [central, artificial, riemann]
+    stress: [central, artificial, artificial-switch, riemann]   # artificial-switch: artificial + physics.viscosity_switch
     lattice: 32
     steps: 10
     repeats: 5
@@ -119,7 +119,7 @@ accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accura
     configurations:       # a subset of the full product, so that the study runs in about 15 min on 2 cores
       - {kernel: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4], h_over_dx: [1.2], xi: [1.0, 0.5], stress: [central], beta: [0.1]}
       - {kernel: [cubic, quintic, wendland-c4], h_over_dx: [1.0, 1.5], xi: [0.5], stress: [central], beta: [0.1]}
-      - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [0.5], stress: [artificial, riemann], beta: [0.1]}
+      - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [0.5], stress: [artificial, artificial-switch, riemann], beta: [0.1]}
       - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [1.0, 0.5], stress: [central], beta: [0.01]}
   report:
     threshold: 0.01       # 1 % phase error (and pulse E)
