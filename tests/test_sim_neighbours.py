@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from spmrepro.kernels import get_kernel
-from spmrepro.sim.density import CONVERGED, DensitySolve
+from spmrepro.sim.density import CONVERGED, DensitySolve, Smoothing
 from spmrepro.sim.neighbours import fill_rows, make_ghosts, row_layout
 from spmrepro.sim.state import PERIODIC, WALL, Box
 
@@ -24,8 +24,8 @@ def brute_force(x, hs, n_real, radius):
 def solve(x_ext, hs_ext, n, h, variable_h, previous=None):
     """The engine's pass (Engine._density), unit masses: the list, and h, rho, Omega end to end."""
     h, rho, omega = h.copy(), np.empty(n), np.empty(n)
-    density = DensitySolve(x_ext, hs_ext, np.ones(x_ext.shape[0]), RADIUS, KERNEL.kid, KERNEL.norm(2), 1.2, 1e-4,
-                           variable_h, h, rho, omega)
+    density = DensitySolve(np.ones(x_ext.shape[0]), Smoothing(KERNEL.kid, KERNEL.norm(2), 1.2, 1e-4, variable_h),
+                           h, rho, omega)
     nl = fill_rows(x_ext, hs_ext, n, RADIUS, previous, density)
     assert (density.status == CONVERGED).all()
     return nl, np.concatenate([h, rho, omega])

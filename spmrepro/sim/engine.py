@@ -132,14 +132,14 @@ class Engine:
         """Ghosts, neighbours and the density/h/Omega solve, widening the search until every h fits."""
         s, ph = self.state, self.physics
         hs = s.h * ph.search_skin if ph.variable_h else s.h.copy()
+        smoothing = _density.Smoothing(ph.kernel.kid, self.cnorm, ph.h_fact, ph.density_tolerance, ph.variable_h)
         while True:
             ghosts = make_ghosts(s.x, self.box, self.radius * float(hs.max()))
             parent = np.concatenate([np.arange(s.n), ghosts.parent])
             x_ext = np.concatenate([s.x, ghosts.x])
             # the last list is handed over (no reference kept here), so a rebuild can free it before allocating
             hs_ext = hs[parent]
-            solve = _density.DensitySolve(x_ext, hs_ext, s.m[parent], self.radius, ph.kernel.kid, self.cnorm, ph.h_fact,
-                                          ph.density_tolerance, ph.variable_h, s.h, s.rho, s.omega)
+            solve = _density.DensitySolve(s.m[parent], smoothing, s.h, s.rho, s.omega)
             nl = self._neighbours = fill_rows(x_ext, hs_ext, s.n, self.radius, self._hand_over(), solve)
             status, iterations = solve.status, solve.iterations
             if not (status == _density.NEEDS_WIDER_SEARCH).any():

@@ -13,16 +13,17 @@ into the extended (real + ghost) arrays, chosen with the gather-and-scatter crit
 r < R max(hs_a, hs_b) (R = kernel support in units of h, hs = search smoothing length >= h), so every
 pair sum is symmetric. A row is found by scan_row, called by the one pass of density.DensitySolve
 that solves each particle's density from its row as soon as the row is scanned (fill_rows lays the
-rows out and repeats the pass when one outgrows its room). The rows lie end to end in one flat array, each with room for its own count at
-the last build plus a few slots (start[a + 1] - start[a]), not padded to the longest row: in the
-blast wave the longest row grows to a multiple of the mean (the particles beside the shock, where h
-jumps and the gather-and-scatter criterion takes the larger h), so rows padded to the longest would be
-mostly padding.
+rows out and repeats the pass when one outgrows its room). The rows lie end to end in one flat array,
+each with room for its own count at the last build plus a few slots (start[a + 1] - start[a]), not
+padded to the longest row: in the blast wave the longest row grows to a multiple of the mean (the
+particles beside the shock, where h jumps and the gather-and-scatter criterion takes the larger h), so
+rows padded to the longest would be mostly padding.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -115,10 +116,6 @@ class Ghosts:
     x: np.ndarray
     flip: np.ndarray
 
-    @property
-    def any_mirror(self) -> bool:
-        return bool(self.flip.any())
-
 
 def make_ghosts(x: np.ndarray, box: Box, width: float) -> Ghosts:
     """Every periodic image and wall mirror of the real particles within `width` of the box."""
@@ -190,12 +187,15 @@ def _cell_points(x, hs, radius, order):
     return pts
 
 
-@dataclass
-class Cells:
-    """The cell list of the extended particles: cells of side `cell` from `lo`, ncx x ncy of them (cell
-    jx * ncy + jy); particles order[start[c] : start[c + 1]] in cell c, in index order; hmax[c] their
-    largest search length, hs_max the largest of all; pts their positions and reaches in that order."""
+class Cells(NamedTuple):
+    """The cell list of the extended particles, as scan_row reads it: positions x (N_ext, 2) and search
+    lengths hs (N_ext,), pairs within radius * max(hs_a, hs_b); cells of side `cell` from `lo`, ncx x ncy of
+    them (cell jx * ncy + jy); particles order[start[c] : start[c + 1]] in cell c, in index order; hmax[c]
+    their largest search length, hs_max the largest of all; pts their positions and reaches in that order."""
 
+    x: np.ndarray
+    hs: np.ndarray
+    radius: float
     lo: np.ndarray
     cell: float
     ncx: int
@@ -205,10 +205,6 @@ class Cells:
     hmax: np.ndarray
     hs_max: float
     pts: np.ndarray
-
-    def arguments(self) -> tuple:
-        """The fields in the order scan_row takes them."""
-        return self.lo, self.cell, self.ncx, self.ncy, self.start, self.order, self.hmax, self.hs_max, self.pts
 
 
 def cell_list(x_ext: np.ndarray, hs_ext: np.ndarray, radius: float) -> Cells:
@@ -220,35 +216,42 @@ def cell_list(x_ext: np.ndarray, hs_ext: np.ndarray, radius: float) -> Cells:
     ncy = max(1, int(span[1] / cell))
     start, order = _cell_sort(x_ext, lo, cell, ncx, ncy)
     hmax = _cell_hmax(hs_ext, order, start)
-    return Cells(lo, cell, ncx, ncy, start, order, hmax, float(hmax.max()), _cell_points(x_ext, hs_ext, radius, order))
+    return Cells(x_ext, hs_ext, radius, lo, cell, ncx, ncy, start, order, hmax, float(hmax.max()),
+                 _cell_points(x_ext, hs_ext, radius, order))
 
 
 @numba.njit(**JIT)
-def scan_row(a, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, hs_max, pts, row, cap, nbr, d2):
-    """The neighbours b of real particle a, |x_a - x_b| < radius * max(hs_a, hs_b), into nbr[row : row + cap]
-    and their squared distances into d2[:cap], in cell order, as many as fit; returns the number of all hits
-    (more than cap: the row did not fit, and the caller lays the rows out again and scans once more).
+def scan_row(cells, a, rows, d2):
+    """The neighbours b of real particle a, |x_a - x_b| < radius * max(hs_a, hs_b), into its row of `rows`
+    (a NeighbourList), nbr[start[a] : start[a + 1]], and their squared distances into d2, in cell order, as
+    many as fit; returns the number of all hits (more than the row's room: the row did not fit, and the
+    caller lays the rows out again and scans once more).
 
     Only the cells a pair could reach are scanned: a cell within radius * max(hs_a, largest hs in the cell)
     of a, so cells may be smaller than the largest interaction radius (compressed regions stay cheap).
     """
-    xa = x[a, 0]
-    ya = x[a, 1]
-    hsa = hs[a]
+    lo, cell, ncx, ncy, radius = cells.lo, cells.cell, cells.ncx, cells.ncy, cells.radius
+    pts, order = cells.pts, cells.order
+    row = rows.start[a]
+    cap = rows.start[a + 1] - row
+    nbr = rows.nbr
+    xa = cells.x[a, 0]
+    ya = cells.x[a, 1]
+    hsa = cells.hs[a]
     rha = radius * hsa
     ix = min(max(int((xa - lo[0]) / cell), 0), ncx - 1)
     iy = min(max(int((ya - lo[1]) / cell), 0), ncy - 1)
-    span = int(math.ceil(radius * max(hsa, hs_max) / cell))
+    span = int(math.ceil(radius * max(hsa, cells.hs_max) / cell))
     c = 0
     for jx in range(max(ix - span, 0), min(ix + span + 1, ncx)):
         gx = _gap(xa, jx, lo[0], cell, ncx)
         for jy in range(max(iy - span, 0), min(iy + span + 1, ncy)):
             cc = jx * ncy + jy
-            reach = radius * max(hsa, hmax[cc])
+            reach = radius * max(hsa, cells.hmax[cc])
             gy = _gap(ya, jy, lo[1], cell, ncy)
             if gx * gx + gy * gy >= reach * reach:
                 continue
-            for p in range(start[cc], start[cc + 1]):
+            for p in range(cells.start[cc], cells.start[cc + 1]):
                 dx = xa - pts[p, 0]
                 dy = ya - pts[p, 1]
                 reach = max(rha, pts[p, 2])
@@ -261,10 +264,10 @@ def scan_row(a, x, hs, radius, lo, cell, ncx, ncy, start, order, hmax, hs_max, p
     return c
 
 
-@dataclass
-class NeighbourList:
+class NeighbourList(NamedTuple):
     """Neighbours of the real particles over the extended arrays: row a is
-    nbr[start[a] : start[a] + count[a]]; start (N + 1,) int64, count (N,) int64, nbr flat int32."""
+    nbr[start[a] : start[a] + count[a]], with room for start[a + 1] - start[a]; start (N + 1,) int64,
+    count (N,) int64, nbr flat int32."""
 
     start: np.ndarray
     count: np.ndarray
@@ -294,7 +297,7 @@ def fill_rows(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float,
               scan) -> NeighbourList:
     """The rows of all b != a with |x_a - x_b| < radius * max(hs_a, hs_b), for the first n_real particles.
 
-    scan(cells, start, count, nbr) is one pass over the particles that calls scan_row into the rows
+    scan(cells, rows) is one pass over the particles that calls scan_row into the rows
     nbr[start[a] : start[a + 1]] and sets count[a] (density.DensitySolve, which solves each particle's
     density from its row as soon as it is found). The pass goes into the rows of `previous`
     (the last list: its layout and buffer are reused, so a step neither allocates nor page-faults a new
@@ -310,7 +313,7 @@ def fill_rows(x_ext: np.ndarray, hs_ext: np.ndarray, n_real: int, radius: float,
         counts, buf = np.empty(n_real, dtype=np.int64), np.empty(0, dtype=np.int32)
     previous = None
     while True:
-        scan(cells, row_start, counts, buf)
+        scan(cells, NeighbourList(row_start, counts, buf))
         fits = bool((counts <= np.diff(row_start)).all())
         needed = int(row_room(counts).sum())
         if fits and row_start[-1] <= needed + needed // 4:
