@@ -163,16 +163,28 @@ def test_guard_catches_nan():
         eng.step()
 
 
-@pytest.mark.parametrize("field, value, problem", [("rho", 0.0, 0), ("h", -1.0, 1), ("u", 0.0, 2), ("b", math.inf, 3),
-                                                    ("psi", math.nan, 4), ("x", math.nan, 5), ("v", -math.inf, 6)])
+@pytest.mark.parametrize("field, value, problem", [
+    ("rho", 0.0, "density is not positive"), ("h", -1.0, "smoothing length is not positive"),
+    ("u", 0.0, "internal energy is not positive"), ("b", math.inf, "B/rho is not finite"),
+    ("psi", math.nan, "psi is not finite"), ("x", math.nan, "x is not finite"), ("v", -math.inf, "v is not finite")])
 def test_guards_fast_pass_agrees_with_the_ordered_scan(field, value, problem):
     from spmrepro.sim.guards import all_sound, first_bad
 
     s = disturbed_state(n=8)
-    arrays = lambda: (s.rho, s.h, s.u, True, s.b, s.psi, s.x, s.v)  # noqa: E731
-    assert all_sound(*arrays()) and first_bad(*arrays()) == (-1, -1)
+    assert all_sound(s, True) and first_bad(s, True) is None
     getattr(s, field).reshape(s.n, -1)[37, -1] = value
-    assert not all_sound(*arrays()) and first_bad(*arrays()) == (37, problem)
+    assert not all_sound(s, True)
+    i, guard = first_bad(s, True)
+    assert (i, guard.field, guard.problem) == (37, field, problem)
+
+
+def test_guards_check_u_only_when_it_is_evolved():
+    from spmrepro.sim.guards import all_sound, first_bad
+
+    s = disturbed_state(n=8)
+    s.u[:] = 0.0
+    assert all_sound(s, False) and first_bad(s, False) is None
+    assert not all_sound(s, True) and first_bad(s, True)[1].field == "u"
 
 
 def test_periodic_wrap_is_numpys_floored_remainder():

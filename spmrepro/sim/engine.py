@@ -262,7 +262,7 @@ class Engine:
         if self._neighbours is None:
             raise RuntimeError("near_pair_separation: the engine has not evaluated the state (no neighbour rows)")
         s, nl, ghosts = self.state, self._neighbours, self._ghosts
-        distance = guards.nearest_in_rows(self._buffers["tab"], nl.start, nl.count, nl.nbr, s.n, ghosts.parent)
+        distance = guards.nearest_in_rows(self._buffers["tab"], nl, s.n, ghosts.parent)
         return distance / (s.h / self.physics.h_fact)
 
     def div_B_error(self, B2: np.ndarray | None = None) -> np.ndarray:

@@ -1,11 +1,13 @@
 """Guards: stop on a NaN or a non-positive density, smoothing length or energy.
 
-`first_bad` scans the state once (numba) and returns the first offending particle and what is wrong,
+GUARDS is the table of checks, in the order they are made. `check` runs them all in one parallel pass
+(numba) and, only if a particle fails, scans them one by one to name the first failing check and particle,
 so the message can name the step, the time and the particle.
 """
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -13,69 +15,86 @@ from numba import prange
 
 JIT = dict(cache=True, error_model="numpy")
 
-PROBLEMS = ("density is not positive", "smoothing length is not positive", "internal energy is not positive",
-            "B/rho is not finite", "psi is not finite", "x is not finite", "v is not finite")
-
 
 class GuardError(RuntimeError):
     """The run hit an unphysical state; the message names step, time and particle."""
 
 
-@numba.njit(**JIT)
-def first_bad(rho, h, u, check_u, b, psi, x, v):
-    """(particle, problem index into PROBLEMS), or (-1, -1) if the state is sound.
+class Guard(NamedTuple):
+    """One check of the state: every component of the State array `field` must be `must_be`, "positive"
+    (> 0, so NaN fails) or "finite"; `quantity` names it in the message. adiabatic_only: u is evolved only
+    with the energy equation."""
 
-    The checks run in the order of PROBLEMS, each over all particles, so the cause is named before its
-    consequences (a bad density spreads NaNs to neighbours' velocities within the same step).
-    """
-    n = rho.size
-    for i in range(n):
-        if not rho[i] > 0.0:
-            return i, 0
-    for i in range(n):
-        if not h[i] > 0.0:
-            return i, 1
-    if check_u:
-        for i in range(n):
-            if not u[i] > 0.0:
-                return i, 2
-    for i in range(n):
-        if not (math.isfinite(b[i, 0]) and math.isfinite(b[i, 1])):
-            return i, 3
-    for i in range(n):
-        if not math.isfinite(psi[i]):
-            return i, 4
-    for i in range(n):
-        if not (math.isfinite(x[i, 0]) and math.isfinite(x[i, 1])):
-            return i, 5
-    for i in range(n):
-        if not (math.isfinite(v[i, 0]) and math.isfinite(v[i, 1])):
-            return i, 6
-    return -1, -1
+    field: str
+    quantity: str
+    must_be: str
+    adiabatic_only: bool = False
+
+    @property
+    def problem(self) -> str:
+        return f"{self.quantity} is not {self.must_be}"
+
+
+# in this order, so the cause is named before its consequences (a bad density spreads NaNs to neighbours'
+# velocities within the same step)
+GUARDS = (Guard("rho", "density", "positive"), Guard("h", "smoothing length", "positive"),
+          Guard("u", "internal energy", "positive", adiabatic_only=True), Guard("b", "B/rho", "finite"),
+          Guard("psi", "psi", "finite"), Guard("x", "x", "finite"), Guard("v", "v", "finite"))
+
+
+def guards_for(adiabatic: bool) -> tuple[Guard, ...]:
+    """The checks that apply to a run: u is checked only when it is evolved."""
+    return tuple(g for g in GUARDS if adiabatic or not g.adiabatic_only)
+
+
+def _columns(state, guards) -> tuple[np.ndarray, ...]:
+    """Each guard's array as a C-contiguous (N, components) view (one numba type for all)."""
+    arrays = (getattr(state, g.field) for g in guards)
+    return tuple(np.ascontiguousarray(q[:, None] if q.ndim == 1 else q) for q in arrays)
 
 
 @numba.njit(parallel=True, **JIT)
-def all_sound(rho, h, u, check_u, b, psi, x, v):
-    """True if no particle fails a check of first_bad (one parallel pass; first_bad names the culprit)."""
+def _all_sound(columns, positive):
+    """True if every component of every particle passes: columns[c] > 0 where positive[c], else finite."""
     bad = 0
-    for i in prange(rho.size):
-        sound = (rho[i] > 0.0 and h[i] > 0.0 and (u[i] > 0.0 or not check_u) and math.isfinite(b[i, 0])
-                 and math.isfinite(b[i, 1]) and math.isfinite(psi[i]) and math.isfinite(x[i, 0])
-                 and math.isfinite(x[i, 1]) and math.isfinite(v[i, 0]) and math.isfinite(v[i, 1]))
+    for i in prange(columns[0].shape[0]):
+        sound = True
+        for c in range(len(columns)):
+            q = columns[c]
+            for j in range(q.shape[1]):
+                if not (q[i, j] > 0.0 if positive[c] else math.isfinite(q[i, j])):
+                    sound = False
         bad += 0 if sound else 1
     return bad == 0
 
 
+def all_sound(state, adiabatic: bool) -> bool:
+    """True if no particle fails a check of GUARDS (one parallel pass; first_bad names the culprit)."""
+    guards = guards_for(adiabatic)
+    return bool(_all_sound(_columns(state, guards), np.array([g.must_be == "positive" for g in guards])))
+
+
+def first_bad(state, adiabatic: bool) -> tuple[int, Guard] | None:
+    """(particle, guard) of the first failure, check by check in the order of GUARDS, each over all
+    particles; None if the state is sound."""
+    guards = guards_for(adiabatic)
+    for guard, q in zip(guards, _columns(state, guards)):
+        sound = q > 0.0 if guard.must_be == "positive" else np.isfinite(q)
+        bad = np.flatnonzero(~sound.all(axis=1))
+        if bad.size:
+            return int(bad[0]), guard
+    return None
+
+
 def check(state, adiabatic: bool) -> None:
     """Raise GuardError naming step, time and the first bad particle."""
-    arrays = (state.rho, state.h, state.u, adiabatic, state.b, state.psi, state.x, state.v)
-    if all_sound(*arrays):
+    if all_sound(state, adiabatic):
         return
-    i, problem = first_bad(*arrays)
-    if i >= 0:
-        values = {0: state.rho, 1: state.h, 2: state.u, 3: state.b, 4: state.psi, 5: state.x, 6: state.v}[problem]
-        raise GuardError(f"step {state.step}, t = {state.t:.6g}: particle {i}: {PROBLEMS[problem]} "
-                         f"({np.asarray(values[i]).tolist()})")
+    found = first_bad(state, adiabatic)
+    if found is not None:
+        i, guard = found
+        raise GuardError(f"step {state.step}, t = {state.t:.6g}: particle {i}: {guard.problem} "
+                         f"({np.asarray(getattr(state, guard.field)[i]).tolist()})")
 
 
 # -- the tensile instability ---------------------------------------------------------------------------
@@ -85,39 +104,19 @@ def xi_min(beta: float) -> float:
     return max(0.0, 0.5 * (1.0 - beta))
 
 
-def conserved_energy(state, physics) -> float:
-    """The energy the particle equations conserve in the absence of dissipation, xi-term and drag:
-    kinetic + magnetic + cleaning + internal, where the isothermal gas's internal energy is
-    sum m c^2 ln rho (du = P/rho^2 drho with P = c^2 rho) and tanh gravity adds its potential
-    sum m g0 s ln cosh(x/s). Dissipation (Riemann or artificial terms, drag, psi damping) only lowers it;
-    the leapfrog's own error is second order in dt and bounded for a stable run.
-    """
-    s, ph = state, physics
-    B = s.B
-    e = 0.5 * float((s.m * (s.v[:, 0] ** 2 + s.v[:, 1] ** 2)).sum())
-    e += 0.5 * float((s.m * (B[:, 0] ** 2 + B[:, 1] ** 2) / s.rho).sum())
-    if ph.eos.adiabatic:
-        e += float((s.m * s.u).sum())
-    else:
-        e += ph.eos.sound_speed ** 2 * float((s.m * np.log(s.rho)).sum())
-    if ph.gravity is not None:
-        g = ph.gravity
-        e += g.g0 * g.scale * float((s.m * np.log(np.cosh(s.x[:, 0] / g.scale))).sum())
-    return e
-
-
 CLUMP_SEPARATION = 0.1   # a near pair: closer than this fraction of the local mean spacing sqrt(m / rho)
 CLUMP_FRACTION = 0.01    # stop once this fraction of the particles is in near pairs
 
 
 @numba.njit(parallel=True, **JIT)
-def nearest_in_rows(x, start, count, nbr, n_real, parent):
-    """Per real particle a: the distance to the nearest other particle in its neighbour row
-    nbr[start[a] : start[a] + count[a]] (extended indices; x: any (N_ext, >= 2) array with the positions in
-    columns 0 and 1; parent: the real particle each ghost images). A ghost counts as its parent, except a's
-    own images. A wall mirror of b is never nearer to a than b itself (the normal distances add), so the
-    minimum is the nearest real particle, or periodic image, as a k-d tree with minimum images finds it.
-    inf for a row with no other particle."""
+def nearest_in_rows(x, rows, n_real, parent):
+    """Per real particle a: the distance to the nearest other particle in its row of `rows` (a
+    neighbours.NeighbourList), nbr[start[a] : start[a] + count[a]] (extended indices; x: any (N_ext, >= 2)
+    array with the positions in columns 0 and 1; parent: the real particle each ghost images). A ghost counts
+    as its parent, except a's own images. A wall mirror of b is never nearer to a than b itself (the normal
+    distances add), so the minimum is the nearest real particle, or periodic image, as a k-d tree with
+    minimum images finds it. inf for a row with no other particle."""
+    start, count, nbr = rows.start, rows.count, rows.nbr
     out = np.empty(n_real)
     for a in prange(n_real):
         d2 = math.inf
