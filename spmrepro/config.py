@@ -13,7 +13,6 @@ from __future__ import annotations
 import contextlib
 import copy
 import difflib
-import hashlib
 import importlib.resources
 import os
 import re
@@ -284,16 +283,6 @@ def validate_job(spec: dict, name: str = "job") -> dict:
     _validate(spec, sub, prefix=name)
     _check_ranges(spec, name)
     return spec
-
-
-def files_digest(paths, salt: str, root: Path, length: int = 16) -> str:
-    """A hex digest of `salt` and of each file's path relative to `root` and its bytes, in the given order:
-    the fingerprint of the code a cached result was made by (run.engine_digest, pairloop's module names)."""
-    h = hashlib.sha256(salt.encode())
-    for path in paths:
-        h.update(Path(path).resolve().relative_to(root).as_posix().encode())
-        h.update(Path(path).read_bytes())
-    return h.hexdigest()[:length]
 
 
 TEMP_TOKEN_BYTES = 4   # atomic_path's temporary name: .<stem>.<pid>.<2 x this many hex digits><suffix>

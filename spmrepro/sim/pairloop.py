@@ -44,9 +44,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from .. import kernels, tabulated_exp
-from ..config import files_digest
-from . import forces, numba_cache, riemann, terms
+from . import forces, numba_cache, riemann, sources, terms
 from .terms.term import COUNT, F1, F2, I1, KID, N_REAL, NBR, START, TAB, Arg, Column, Function, LoopInputs, PairSum
 
 __all__ = ["EffectSet", "LoopInputs", "acc_rows", "assemble", "new_outputs", "pair_loop", "source", "values"]
@@ -516,15 +514,6 @@ def source_digests() -> dict[str, str]:
     return {fx.name: hashlib.sha256(source(fx).encode()).hexdigest() for fx in all_effect_sets()}
 
 
-@lru_cache(maxsize=1)
-def _code_digest() -> str:
-    """Digest of everything a generated module compiles: this skeleton, the terms and the term functions' source."""
-    modules = (sys.modules[__name__], forces, riemann, kernels, tabulated_exp)
-    term_files = sorted(Path(terms.__file__).parent.glob("*.py"))
-    return files_digest([m.__file__ for m in modules] + term_files, f"numba {numba.__version__}",
-                        Path(kernels.__file__).resolve().parent, length=12)
-
-
 def pairloop_dir() -> Path:
     if "SPMREPRO_PAIRLOOP_DIR" in os.environ:
         return Path(os.environ["SPMREPRO_PAIRLOOP_DIR"])
@@ -539,7 +528,7 @@ def pairloop_dir() -> Path:
 
 
 def module_path(effects: EffectSet) -> Path:
-    return pairloop_dir() / f"pairloop_{effects.name.replace('-', '_')}_{_code_digest()}.py"
+    return pairloop_dir() / f"pairloop_{effects.name.replace('-', '_')}_{sources.digest(sources.PAIR_LOOP, length=12)}.py"
 
 
 @lru_cache(maxsize=None)

@@ -86,17 +86,15 @@ import threading
 import time
 import zipfile
 from dataclasses import fields
-from functools import lru_cache
 from pathlib import Path
 
 import click
-import numba
 import numpy as np
 import yaml
 
-from ..config import atomic_path, atomic_target, files_digest
+from ..config import atomic_path, atomic_target
 from ..errors import InputError
-from . import guards
+from . import guards, sources
 from .engine import Engine, GuardError, Rates
 from .progress import Progress, compiling
 from .scene import Scene
@@ -119,15 +117,9 @@ def config_digest(cfg: dict) -> str:
     return hashlib.sha256(yaml.safe_dump(physics_only, sort_keys=True).encode()).hexdigest()[:16]
 
 
-ENGINE_SOURCE = ("sim/*.py", "sim/terms/*.py", "kernels.py", "tabulated_exp.py")  # what a run's bits depend on besides its scene
-
-
-@lru_cache(maxsize=1)
 def engine_digest() -> str:
-    """Fingerprint of the engine's source (ENGINE_SOURCE under the package) and of numba's and numpy's versions."""
-    package = Path(__file__).resolve().parents[1]
-    paths = sorted(p for pattern in ENGINE_SOURCE for p in package.glob(pattern))
-    return files_digest(paths, f"numba {numba.__version__} numpy {np.__version__}", package)
+    """Fingerprint of the engine's source (sources.ENGINE) and of numba's and numpy's versions."""
+    return sources.digest(sources.ENGINE)
 
 
 def resume_key(scene: Scene) -> str:

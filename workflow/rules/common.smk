@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy
 import spmrepro.config
+import spmrepro.sim.sources
 from spmrepro.errors import InputError
 
 # The schema ships inside the package (spmrepro/config.schema.yaml), so `spmrepro` finds it when installed.

@@ -10,9 +10,8 @@
 #   analyse   <results>/data/<experiment>.npz                   (`spmrepro pipeline analyse`: exact solutions, measures)
 # The figure rule (figures.smk) draws Figs 8-11 from those data files like any other figure.
 SWEEP_KEYS = {"xi": "physics.xi", "beta": "initial.magnetic_field.beta", "kernel": "kernel"}
-# the engine's source and the scene schema (its defaults are part of every run's scene)
-ENGINE_CODE = code(*RUN_CODE, "kernels.py", "sim/scene.schema.yaml",
-                   *sorted(f"sim/{p.name}" for p in (PACKAGE / "sim").glob("*.py")))
+# the command's dispatch and config reader, and the engine's source as the package lists it
+ENGINE_CODE = code(*RUN_CODE, *spmrepro.sim.sources.files(spmrepro.sim.sources.ENGINE))
 EXPERIMENT_READ_CODE = ["experiments/__init__.py", "experiments/snapshot.py", "sim/run.py"]
 # the analysis reads each snapshot's scene resolved against the schema (spmrepro.sim.scene.fill_defaults)
 ANALYSE_CODE = [*RUN_CODE, *EXPERIMENT_READ_CODE, "experiments/cli.py", "kernels.py", "linear/scans.py",
