@@ -12,11 +12,11 @@ from spmrepro.config import load_config
 from spmrepro.errors import InputError
 from spmrepro.kernels import KERNELS
 from spmrepro.sim.engine import XI_FORMS
-from spmrepro.sim.forces import STRESS_KINDS
 from spmrepro.sim.run import config_digest
 from spmrepro.sim.scene import apply_overrides, build_scene, load_schema, read_scene_yaml, resolve_scene
 from spmrepro.scenedoc import keys, scene_reference
 from spmrepro.sim.state import BOUNDARY_KINDS
+from spmrepro.sim.terms import STRESS_KINDS
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = sorted(glob.glob(str(ROOT / "config" / "scenes" / "*.yaml")) + glob.glob(str(ROOT / "bench" / "scenes" / "*.yaml")))

@@ -3,8 +3,8 @@ import numpy as np
 
 from spmrepro.sim.effects import Adiabatic, Cleaning
 from spmrepro.sim.engine import Engine, Physics
-from spmrepro.sim.forces import STRESS_KINDS
 from spmrepro.sim.state import Box, uniform_state
+from spmrepro.sim.terms import STRESS_KINDS
 
 BOX = Box((-0.5, -0.5), (0.5, 0.5))
 

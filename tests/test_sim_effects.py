@@ -20,9 +20,9 @@ import pytest
 
 from spmrepro.sim.effects import Adiabatic, Cleaning
 from spmrepro.sim.engine import Engine, Physics
-from spmrepro.sim.forces import STRESS_KINDS
 from spmrepro.sim.pairloop import all_effect_sets, accumulators, assemble, columns, scratch, source, source_digests
 from spmrepro.sim.state import Box, uniform_state
+from spmrepro.sim.terms import STRESS_KINDS
 
 BOX = Box((0.0, 0.0), (1.0, 1.0))
 FULL = Physics(stress="riemann", xi=1.0, eos=Adiabatic(1.4), cleaning=Cleaning())

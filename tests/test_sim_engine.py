@@ -11,8 +11,8 @@ from spmrepro.errors import InputError
 from spmrepro.kernels import get_kernel
 from spmrepro.sim.effects import Adiabatic, Cleaning, Isothermal
 from spmrepro.sim.engine import Engine, GuardError, Physics
-from spmrepro.sim.forces import STRESS_KINDS
 from spmrepro.sim.state import WALL, Box, uniform_state
+from spmrepro.sim.terms import STRESS_KINDS
 
 BOX = Box((0.0, 0.0), (1.0, 1.0))
 

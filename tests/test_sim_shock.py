@@ -9,8 +9,8 @@ import pytest
 
 from spmrepro.sim.effects import Cleaning, Isothermal
 from spmrepro.sim.engine import Engine, Physics
-from spmrepro.sim.forces import STRESS_KINDS
 from spmrepro.sim.state import Box, uniform_state
+from spmrepro.sim.terms import STRESS_KINDS
 
 
 def colliding_flow_plateau(beta, xi, xi_form="symmetric", stress="riemann", dx=0.01, t_end=0.1):

@@ -18,11 +18,12 @@ from ..kernels import Kernel, get_kernel
 from . import density as _density
 from . import guards, leapfrog
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
-from .forces import N_GRAD, STRESS_KINDS, reflect_gradients
+from .forces import N_GRAD, reflect_gradients
 from .guards import GuardError
 from .neighbours import fill_rows, make_ghosts
 from .pairloop import EffectSet, LoopInputs, acc_rows, assemble, new_outputs, pair_loop, values
 from .state import Box, State
+from .terms import check_stress
 
 
 XI_FORMS = ("symmetric", "paper")
@@ -58,8 +59,7 @@ class Physics:
     search_skin: float = 1.05
 
     def __post_init__(self):
-        if self.stress not in STRESS_KINDS:
-            raise InputError(f"physics.stress: {self.stress!r} is not one of {', '.join(STRESS_KINDS)}")
+        check_stress(self.stress)
         if self.cleaning is not None and not self.magnetic:
             raise InputError("physics.cleaning: needs a magnetic field (initial.magnetic_field)")
         if self.xi_form not in XI_FORMS:

@@ -23,7 +23,6 @@ import math
 import numba
 
 from .riemann import alfven_field_star
-from .terms import STRESS_KINDS  # noqa: F401 (the stress treatments: the terms that declare one)
 
 C_SHOCK = 3.0  # [I02] first-order switch (physics §6.3)
 

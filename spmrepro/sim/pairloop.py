@@ -67,8 +67,7 @@ class EffectSet:
     adiabatic: bool = True         # the energy equation
 
     def __post_init__(self):
-        if self.stress not in terms.STRESS_KINDS:
-            raise ValueError(f"stress {self.stress!r} is not one of {terms.STRESS_KINDS}")
+        terms.check_stress(self.stress)
         if self.stress != "riemann" and self.second_order:
             raise ValueError("second_order needs the riemann stress")
         if not self.magnetic and (self.xi or self.cleaning):

@@ -30,14 +30,18 @@ from ..kernels import get_kernel
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .engine import Physics
 from .state import BOUNDARY_KINDS, Box, State, gauss_to_hl, lattice_positions, particle_state
+from .terms import STRESS_KINDS
 
 SCHEMA_FILE = importlib.resources.files(__package__) / "scene.schema.yaml"
 DEFAULT_NAME = "scene"   # the name of a scene given as a dict without one (a file's default is its stem)
 
 
 def load_schema() -> dict:
-    """The scene schema (JSON Schema 2020-12 in YAML, shipped inside the package)."""
-    return yaml.safe_load(SCHEMA_FILE.read_text())
+    """The scene schema (JSON Schema 2020-12 in YAML, shipped inside the package); the choices of
+    physics.stress are the stress treatments the pair-loop terms declare (terms.STRESS_KINDS)."""
+    schema = yaml.safe_load(SCHEMA_FILE.read_text())
+    schema["properties"]["physics"]["properties"]["stress"]["enum"] = list(STRESS_KINDS)
+    return schema
 
 
 @functools.cache
@@ -205,7 +209,7 @@ def resolve_scene(cfg: dict) -> dict:
         raise InputError(f"scene: must be a mapping, got {cfg!r}")
     if _on(cfg.get("physics")) and "dissipation" in cfg["physics"]:
         raise InputError("physics.dissipation: not a scene key; the stress treatment is physics.stress "
-                         "(central, artificial or riemann)")
+                         f"({', '.join(STRESS_KINDS[:-1])} or {STRESS_KINDS[-1]})")
     for side in ("left", "right"):
         if _on(_at(cfg, f"initial.{side}")) and "density" in cfg["initial"][side]:
             raise InputError(f"initial.{side}.density: not supported: particles have equal masses and one "

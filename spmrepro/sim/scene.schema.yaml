@@ -131,7 +131,7 @@ properties:
           with artificial viscosity, resistivity and conductivity. `riemann`: Godunov SPMHD (GSPM), a
           Riemann solver for the pressure along the pair axis and the method of characteristics for the
           transverse field.
-        enum: [central, artificial, riemann]
+        # enum: the stress treatments of spmrepro.sim.terms (STRESS_KINDS), filled in by scene.load_schema
         default: riemann
       xi:
         description: >

@@ -5,6 +5,7 @@ its pair sums, its arguments and its code for each phase of the loop. sim/pairlo
 set's loop from the terms the set selects (`selected`); a term's code may use what an earlier term in
 TERMS computes.
 """
+from ...errors import InputError
 from . import (artificial, central, cleaning, energy, field_dissipation, kernel_means, magnetic, pressure,
                reconstruction, riemann, standard_force, xi)
 from .term import Arg, Column, Function, LoopInputs, PairSum, Term
@@ -24,7 +25,13 @@ TERMS: tuple[Term, ...] = (
     energy.TERM,
 )
 
-STRESS_KINDS = tuple(term.stress for term in TERMS if term.stress)
+STRESS_KINDS = tuple(term.stress for term in TERMS if term.stress)  # the choices of physics.stress
+
+
+def check_stress(kind: str) -> None:
+    """Raise InputError naming physics.stress unless `kind` is one of STRESS_KINDS."""
+    if kind not in STRESS_KINDS:
+        raise InputError(f"physics.stress: {kind!r} is not one of {', '.join(STRESS_KINDS)}")
 
 
 def selected(effects) -> list[Term]:
@@ -32,4 +39,5 @@ def selected(effects) -> list[Term]:
     return [term for term in TERMS if term.selected(effects)]
 
 
-__all__ = ["Arg", "Column", "Function", "LoopInputs", "PairSum", "STRESS_KINDS", "TERMS", "Term", "selected"]
+__all__ = ["Arg", "Column", "Function", "LoopInputs", "PairSum", "STRESS_KINDS", "TERMS", "Term", "check_stress",
+           "selected"]
