@@ -159,12 +159,6 @@ def shape_d2(kid, s):
 
 
 @numba.njit(cache=True, inline="always")
-def shape_dh(kid, s, dim):
-    """h^(d+1)/C_d * dW/dh = -(d f(s) + s f'(s)), the grad-h derivative's shape."""
-    return shape_slope_dh(kid, s, dim)[2]
-
-
-@numba.njit(cache=True, inline="always")
 def _gaussian_slope(s, cut):
     """(f(s), f'(s)) of the Gaussian cut at s = cut, written as selects (exp taken whatever s is), so
     that a loop over it vectorises."""
@@ -175,7 +169,8 @@ def _gaussian_slope(s, cut):
 
 @numba.njit(cache=True, inline="always")
 def shape_slope_dh(kid, s, dim):
-    """(f(s), f'(s), shape_dh(s)) together, the Gaussians' exp(-s^2) taken once (the density solve's sums)."""
+    """(f(s), f'(s), -(d f(s) + s f'(s))) together, the last the grad-h derivative's shape h^(d+1)/C_d dW/dh;
+    the Gaussians' exp(-s^2) taken once (the density solve's sums)."""
     if kid == GAUSSIAN or kid == TRUNCATED_GAUSSIAN:
         f, d1 = _gaussian_slope(s, support_radius(kid))
     else:

@@ -29,8 +29,6 @@ from ..config import atomic_path
 from ..errors import InputError
 from ..experiments.snapshot import read_measures
 
-EXPERIMENTS_REFERENCE_PATH = Path("results/reference/experiments.json")
-
 MEASURES = {
     "isolated_wave": ("peak_x", "peak_v", "l1_error", "reach_ahead"),
     "colliding_flows": ("plateau_mean", "plateau_std", "disturbance_x"),
