@@ -22,7 +22,6 @@ rows padded to the longest would be mostly padding.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numba
@@ -67,13 +66,32 @@ def _axis_images(xa, lo, hi, kind, width, out_c, out_flip):
     return k
 
 
+class Ghosts(NamedTuple):
+    """Ghost images: parent index (G,), position (G,2), mirror flags per axis (G,2) int8."""
+
+    parent: np.ndarray
+    x: np.ndarray
+    flip: np.ndarray
+
+
+class Axes(NamedTuple):
+    """The box's axes as _ghosts reads them: lower and upper bounds (2,) and boundary kinds (2,) int64."""
+
+    lo: np.ndarray
+    hi: np.ndarray
+    kinds: np.ndarray
+
+
 @numba.njit(parallel=True, **JIT)
-def _ghosts(x, lo, hi, kinds, width, chunk_first, parent, gx, flip):
-    """The images of GHOST_CHUNKS blocks of consecutive particles, in parallel; returns each block's count.
+def _ghosts(x, axes, width, chunk_first, out):
+    """The images within `width` of the box `axes` of GHOST_CHUNKS blocks of consecutive particles, in
+    parallel, into the Ghosts `out`; returns each block's count.
 
     Block c writes its images from index chunk_first[c] on, or only counts them if chunk_first[c] < 0
     (make_ghosts counts first, then fills). The images follow their particle's index, so the ghosts come
     in the same order on any number of threads."""
+    lo, hi, kinds = axes.lo, axes.hi, axes.kinds
+    parent, gx, flip = out.parent, out.x, out.flip
     n = x.shape[0]
     maxk = 3
     for axis in range(2):
@@ -108,31 +126,21 @@ def _ghosts(x, lo, hi, kinds, width, chunk_first, parent, gx, flip):
     return counts
 
 
-@dataclass
-class Ghosts:
-    """Ghost images: parent index (G,), position (G,2), mirror flags per axis (G,2) int8."""
-
-    parent: np.ndarray
-    x: np.ndarray
-    flip: np.ndarray
-
-
 def make_ghosts(x: np.ndarray, box: Box, width: float) -> Ghosts:
     """Every periodic image and wall mirror of the real particles within `width` of the box."""
-    lo = np.array(box.lo, dtype=float)
-    hi = np.array(box.hi, dtype=float)
-    kinds = np.array(box.boundary, dtype=np.int64)
+    axes = Axes(np.array(box.lo, dtype=float), np.array(box.hi, dtype=float),
+                np.array(box.boundary, dtype=np.int64))
     counting = np.full(GHOST_CHUNKS, -1, dtype=np.int64)  # chunk_first < 0: count only
-    counts = _ghosts(x, lo, hi, kinds, width, counting, np.empty(0, dtype=np.int64), np.empty((0, 2)),
-                     np.empty((0, 2), dtype=np.int8))
+    counts = _ghosts(x, axes, width, counting, _empty_ghosts(0))
     first = np.zeros(GHOST_CHUNKS, dtype=np.int64)
     np.cumsum(counts[:-1], out=first[1:])
-    g = int(counts.sum())
-    parent = np.empty(g, dtype=np.int64)
-    gx = np.empty((g, 2))
-    flip = np.empty((g, 2), dtype=np.int8)
-    _ghosts(x, lo, hi, kinds, width, first, parent, gx, flip)
-    return Ghosts(parent, gx, flip)
+    ghosts = _empty_ghosts(int(counts.sum()))
+    _ghosts(x, axes, width, first, ghosts)
+    return ghosts
+
+
+def _empty_ghosts(g: int) -> Ghosts:
+    return Ghosts(np.empty(g, dtype=np.int64), np.empty((g, 2)), np.empty((g, 2), dtype=np.int8))
 
 
 @numba.njit(**JIT)
