@@ -129,6 +129,7 @@ def _solve_row(a, hs, rows, smoothing, fields, scratch):
             lo = ha
             if ha >= hs[a]:
                 status[a] = NEEDS_WIDER_SEARCH
+                h[a] = ha  # here too: inlined into _rows_and_density's prange, numba 0.68 loses the write below
                 break
         else:
             hi = ha
