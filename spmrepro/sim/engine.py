@@ -18,11 +18,12 @@ from ..kernels import Kernel, get_kernel
 from . import density as _density
 from . import guards, leapfrog
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
-from .forces import N_GRAD, STRESS_KINDS, reflect_gradients
+from .forces import N_GRAD, reflect_gradients
 from .guards import GuardError
 from .neighbours import fill_rows, make_ghosts
 from .pairloop import EffectSet, LoopInputs, acc_rows, assemble, new_outputs, pair_loop, values
 from .state import Box, State
+from .terms import check_stress
 from .terms.viscosity_switch import ViscositySwitch
 
 
@@ -60,8 +61,7 @@ class Physics:
     search_skin: float = 1.05
 
     def __post_init__(self):
-        if self.stress not in STRESS_KINDS:
-            raise InputError(f"physics.stress: {self.stress!r} is not one of {', '.join(STRESS_KINDS)}")
+        check_stress(self.stress)
         if self.cleaning is not None and not self.magnetic:
             raise InputError("physics.cleaning: needs a magnetic field (initial.magnetic_field)")
         if self.viscosity_switch is not None and self.stress != "artificial":
@@ -138,14 +138,14 @@ class Engine:
         """Ghosts, neighbours and the density/h/Omega solve, widening the search until every h fits."""
         s, ph = self.state, self.physics
         hs = s.h * ph.search_skin if ph.variable_h else s.h.copy()
+        smoothing = _density.Smoothing(ph.kernel.kid, self.cnorm, ph.h_fact, ph.density_tolerance, ph.variable_h)
         while True:
             ghosts = make_ghosts(s.x, self.box, self.radius * float(hs.max()))
             parent = np.concatenate([np.arange(s.n), ghosts.parent])
             x_ext = np.concatenate([s.x, ghosts.x])
             # the last list is handed over (no reference kept here), so a rebuild can free it before allocating
             hs_ext = hs[parent]
-            solve = _density.DensitySolve(x_ext, hs_ext, s.m[parent], self.radius, ph.kernel.kid, self.cnorm, ph.h_fact,
-                                          ph.density_tolerance, ph.variable_h, s.h, s.rho, s.omega)
+            solve = _density.DensitySolve(s.m[parent], smoothing, s.h, s.rho, s.omega)
             nl = self._neighbours = fill_rows(x_ext, hs_ext, s.n, self.radius, self._hand_over(), solve)
             status, iterations = solve.status, solve.iterations
             if not (status == _density.NEEDS_WIDER_SEARCH).any():
@@ -271,7 +271,7 @@ class Engine:
         if self._neighbours is None:
             raise RuntimeError("near_pair_separation: the engine has not evaluated the state (no neighbour rows)")
         s, nl, ghosts = self.state, self._neighbours, self._ghosts
-        distance = guards.nearest_in_rows(self._buffers["tab"], nl.start, nl.count, nl.nbr, s.n, ghosts.parent)
+        distance = guards.nearest_in_rows(self._buffers["tab"], nl, s.n, ghosts.parent)
         return distance / (s.h / self.physics.h_fact)
 
     def div_B_error(self, B2: np.ndarray | None = None) -> np.ndarray:
