@@ -24,11 +24,12 @@ SWITCH = ViscositySwitch()
 
 
 def test_the_switch_captures_the_sod_shock_with_an_l1_error_no_worse():
-    """Mean over the lattice phases of the density L1 error, switch against constant alpha = 1. The paired
-    ratio E_switch / E_constant varies over the phases with a standard deviation of 0.02 at 200 columns
-    (0.97 to 1.02), so its mean has a standard error of 0.01: "no worse" is a mean ratio below 1 + 2 x 0.01."""
-    constant, switch = (phase_mean_error(hydro_physics(**s)) for s in ({}, {"viscosity_switch": SWITCH}))
-    assert np.mean(switch) <= 1.02 * np.mean(constant), (switch, constant)
+    """The density L1 error with the switch over that with constant alpha = 1, paired at each of four lattice
+    phases. The paired ratio varies over the phases with a standard deviation of 0.01 to 0.02 (100, 200 and
+    400 columns: `python bench/viscosity_switch.py`), so the mean of four has a standard error of at most
+    0.01: "no worse" is a mean ratio below 1 + 2 x 0.01."""
+    constant, switch = (np.array(phase_mean_error(hydro_physics(**s))) for s in ({}, {"viscosity_switch": SWITCH}))
+    assert np.mean(switch / constant) <= 1.02, (switch, constant)
 
 
 def test_the_switched_shock_sits_where_the_exact_one_does():
@@ -52,15 +53,15 @@ def test_the_switched_shock_sits_where_the_exact_one_does():
 
 
 def test_alpha_stays_between_its_floor_and_alpha_max():
-    """The rate relaxes alpha to alpha_min and drives it towards alpha_max = physics.alpha[0], never past."""
+    """The rate relaxes alpha to alpha_min and drives it towards alpha_max, never past either."""
     engine = ShockTube(columns=100).setup(hydro_physics(viscosity_switch=SWITCH))
     peak = 0.0
     while engine.state.t < 0.2:
         engine.step()
         alpha = engine.state.alpha
-        assert alpha.min() >= SWITCH.alpha_min * (1 - 1e-12) and alpha.max() <= 1.0
+        assert alpha.min() >= SWITCH.alpha_min * (1 - 1e-12) and alpha.max() <= SWITCH.alpha_max
         peak = max(peak, float(alpha.max()))
-    assert peak > 0.3  # the shock raised it well above the floor
+    assert peak > 0.5  # the shock raised it well above the floor (~0.9 expected: terms/viscosity_switch.py)
 
 
 def pulse_scene(columns, switch):
@@ -92,7 +93,7 @@ def test_the_switch_dissipates_a_smooth_pulse_less(pulse_runs):
 
 def test_a_switched_snapshot_holds_alpha(pulse_runs):
     alpha = pulse_runs[True]["alpha"]
-    assert alpha.shape == pulse_runs[True]["rho"].shape and 0.1 <= alpha.min() < alpha.max() <= 1.0
+    assert alpha.shape == pulse_runs[True]["rho"].shape and 0.1 <= alpha.min() < alpha.max() <= 2.0
     assert "alpha" not in pulse_runs[False]
 
 

@@ -207,7 +207,7 @@ class Engine:
             out["dpsi"] = ph.cleaning.dpsi_dt(s.psi, c_h, s.h, out["div_B"], out["div_v"])
             np.maximum(out["vsig"], c_h, out=out["vsig"])
         if ph.viscosity_switch is not None:
-            out["dalpha"] = ph.viscosity_switch.dalpha_dt(s.alpha, ph.alpha[0], s.h, c_f, out["div_v"])
+            out["dalpha"] = ph.viscosity_switch.dalpha_dt(s.alpha, s.h, c_f, out["div_v"])
         return Rates(**out, P=P, c_h=c_h, neighbours=nl.mean_count, density_iterations=iterations)
 
     def _buffer(self, name: str, rows: int, cols: int) -> np.ndarray:

@@ -188,7 +188,9 @@ properties:
         exclusiveMaximum: 1
         default: false
       alpha:
-        description: "[viscosity, resistivity, conductivity]: coefficients of the dissipation terms of `artificial`."
+        description: >
+          [viscosity, resistivity, conductivity]: coefficients of the dissipation terms of `artificial`; with
+          `viscosity_switch` each particle's own α takes the place of the viscosity's.
         type: array
         items: {type: number, minimum: 0}
         minItems: 3
@@ -197,8 +199,8 @@ properties:
       viscosity_switch:
         description: >
           The Morris & Monaghan viscosity switch of the `artificial` stress: each particle's own α, driven
-          towards alpha[0] by compression (−div v > 0) and decaying to alpha_min elsewhere (physics §5.4).
-          `viscosity_switch: {}` switches it on with the defaults.
+          towards alpha_max by compression (−div v > 0) and decaying to alpha_min elsewhere (physics §5.4);
+          it takes the place of alpha[0]. `viscosity_switch: {}` switches it on with the defaults.
         $ref: "#/$defs/switch"
         additionalProperties: false
         default: false
@@ -208,6 +210,11 @@ properties:
             type: number
             minimum: 0.0
             default: 0.1
+          alpha_max:
+            description: The ceiling compression drives α towards (above alpha_min).
+            type: number
+            exclusiveMinimum: 0.0
+            default: 2.0
           decay:
             description: >
               Decay rate: α relaxes to alpha_min over the time τ = h/(decay·c_f), c_f the particle's fast speed.

@@ -8,8 +8,10 @@ uses the mean alpha_ab = (alpha_a + alpha_b)/2 in place of the constant physics.
 
 in the source form of Rosswog et al. (2000): a converging flow drives alpha_a towards alpha_max, and away
 from compression it decays to alpha_min over 1/decay smoothing lengths crossed at the fast speed c_f
-(the magnetosonic speed with a field). alpha_max is physics.alpha[0], so the switch only ever lowers the
-viscosity of the constant-coefficient scheme. Resistivity and conduction keep their constant coefficients.
+(the magnetosonic speed with a field). A particle crossing a shock of velocity jump dv at speed v_s gains
+about ln((alpha_max - alpha_min)/(alpha_max - alpha)) = dv / v_s, so with alpha_max = 1 the Sod shock
+reaches only alpha ~ 0.5 and rings behind; alpha_max = 2 (Rosswog et al. give 1.5 to 2) reaches ~0.9.
+Resistivity and conduction keep their constant coefficients.
 """
 from __future__ import annotations
 
@@ -23,15 +25,19 @@ from .term import F1, Arg, Column, Term
 
 @dataclass(frozen=True)
 class ViscositySwitch:
-    """alpha_min, the floor alpha decays to; decay, the rate 1/tau in units of c_f / h (the scene's
-    physics.viscosity_switch)."""
+    """alpha_min, the floor alpha decays to; alpha_max, the ceiling compression drives it towards; decay, the
+    rate 1/tau in units of c_f / h (the scene's physics.viscosity_switch)."""
 
     alpha_min: float = 0.1
+    alpha_max: float = 2.0
     decay: float = 0.1
 
     def __post_init__(self):
         if not self.alpha_min >= 0:
             raise InputError(f"physics.viscosity_switch.alpha_min: must be non-negative, got {self.alpha_min!r}")
+        if not self.alpha_max > self.alpha_min:
+            raise InputError(f"physics.viscosity_switch.alpha_max: must exceed alpha_min = {self.alpha_min!r}, "
+                             f"got {self.alpha_max!r}")
         if not self.decay > 0:
             raise InputError(f"physics.viscosity_switch.decay: must be positive, got {self.decay!r}")
 
@@ -39,9 +45,10 @@ class ViscositySwitch:
         """alpha at the start of a run: the floor everywhere (compression raises it within a few steps)."""
         return np.full(n, self.alpha_min)
 
-    def dalpha_dt(self, alpha, alpha_max: float, h, c_f, div_v) -> np.ndarray:
+    def dalpha_dt(self, alpha, h, c_f, div_v) -> np.ndarray:
         """The module docstring's rate, per particle."""
-        return -(alpha - self.alpha_min) * (self.decay * c_f / h) + np.maximum(-div_v, 0.0) * (alpha_max - alpha)
+        return (-(alpha - self.alpha_min) * (self.decay * c_f / h)
+                + np.maximum(-div_v, 0.0) * (self.alpha_max - alpha))
 
 
 TERM = Term(
