@@ -1,9 +1,11 @@
 """Same-run speed of this tree's engine against another revision's, for a shared machine.
 
 The machine's speed swings by up to 2x between hours, so an absolute rate says little on
-its own. This runs the full GSPM step at 256^2 in alternating rounds: REV (a git worktree in a temporary
-directory, with its own numba cache) and this tree, each round in a fresh process per tree, the median of
-REPEATS runs per thread count, and prints each round's rates and their ratio.
+its own. This runs each benchmark scene's full step at 256^2 in alternating rounds: REV (a git worktree in a
+temporary directory, with its own numba cache) and this tree, each round and scene in a fresh process per
+tree, the median of REPEATS runs per thread count, and prints each round's rates and their ratio. Scenes
+(bench/scenes/): gspm-blast, the full GSPM step, and hydro-central, the cheapest effect set; a REV whose
+benchmark knows no scenes runs its one scene, the full GSPM step, whatever the scene asked.
 
 Each tree is driven through its own bench/engine.py `throughput`, i.e. the benchmark as it stood in that
 tree. The default REV, 093c76f, is the baseline engine the speed targets are set against; its benchmark
@@ -12,7 +14,8 @@ blast, adiabatic, B_HL = 10, riemann, second order, cleaning, xi = 1, variable h
 targets, 4.5e5 updates/s on one thread and 8e5 on two, are ratios 1.384 and 1.507 to the rates that
 REV's bench/results/engine.json holds (printed at the end of a run).
 
-Usage: python bench/against.py [--rev 093c76f] [--rounds 3] [--repeats 3] [--n 256]
+Usage: python bench/against.py [--rev 093c76f] [--scenes gspm-blast hydro-central] [--rounds 3] [--repeats 3]
+                               [--n 256]
 Writes bench/results/against.json.
 """
 from __future__ import annotations
@@ -36,17 +39,18 @@ import inspect, json, os, sys
 sys.path.insert(0, {root!r})
 sys.path.insert(0, {root!r} + "/bench")
 import engine as bench
-scene = ("gspm-blast",) if "scene" in inspect.signature(bench.throughput).parameters else ()
+scene = ({scene!r},) if "scene" in inspect.signature(bench.throughput).parameters else ()
 bench.build(*scene, 16).step()  # compile or load the cache outside the timing
 runs = {{t: [bench.throughput(*scene, {n}, t, 1e6)[0] for _ in range({repeats})] for t in (1, 2)}}
 print(json.dumps({{"runs": runs, "load": os.getloadavg()}}))
 """
 
 
-def measure(root: Path, n: int, repeats: int) -> dict:
-    """The rates of root's engine, {threads: [updates/s per run]}, and the load average after them."""
+def measure(root: Path, scene: str, n: int, repeats: int) -> dict:
+    """The rates of root's engine on `scene`, {threads: [updates/s per run]}, and the load average after them."""
     env = dict(os.environ, PYTHONPATH=str(root))
-    out = subprocess.run([sys.executable, "-c", CHILD.format(root=str(root), n=n, repeats=repeats)], cwd=root,
+    out = subprocess.run([sys.executable, "-c", CHILD.format(root=str(root), scene=scene, n=n, repeats=repeats)],
+                         cwd=root,
                          env=env, capture_output=True, text=True)
     if out.returncode:
         sys.exit(f"bench/against.py: the engine of {root} failed: {(out.stderr.strip().splitlines() or ['no output'])[-1]}")
@@ -73,6 +77,8 @@ def positive(text: str) -> int:
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rev", default=BASELINE)
+    parser.add_argument("--scenes", nargs="+", default=["gspm-blast", "hydro-central"],
+                        choices=["gspm-blast", "hydro-central"])
     parser.add_argument("--rounds", type=positive, default=3)
     parser.add_argument("--repeats", type=positive, default=3)
     parser.add_argument("--n", type=positive, default=256)
@@ -91,29 +97,37 @@ def main(argv=None):
         if made.returncode:
             sys.exit(f"bench/against.py: --rev {args.rev}: {(made.stderr.strip().splitlines() or ['git failed'])[-1]}")
         try:
-            rounds = []
+            rounds = {scene: [] for scene in args.scenes}
             for r in range(args.rounds):
-                row = {"ref": measure(ref, args.n, args.repeats), "this": measure(ROOT, args.n, args.repeats)}
-                for t in ("1", "2"):
-                    ref_med = statistics.median(row["ref"]["runs"][t])
-                    this_med = statistics.median(row["this"]["runs"][t])
-                    row[f"ratio_{t}"] = this_med / ref_med
-                    print(f"round {r}, {t} thread(s): {args.rev} {ref_med:.3e}, this tree {this_med:.3e}, "
-                          f"ratio {this_med / ref_med:.3f}  (load {row['this']['load'][0]:.2f})", flush=True)
-                rounds.append(row)
+                for scene in args.scenes:
+                    row = {"ref": measure(ref, scene, args.n, args.repeats),
+                           "this": measure(ROOT, scene, args.n, args.repeats)}
+                    for t in ("1", "2"):
+                        ref_med = statistics.median(row["ref"]["runs"][t])
+                        this_med = statistics.median(row["this"]["runs"][t])
+                        row[f"ratio_{t}"] = this_med / ref_med
+                        print(f"round {r}, {scene}, {t} thread(s): {args.rev} {ref_med:.3e}, this tree "
+                              f"{this_med:.3e}, ratio {this_med / ref_med:.3f}  (load {row['this']['load'][0]:.2f})",
+                              flush=True)
+                    rounds[scene].append(row)
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(ref)], capture_output=True)
-    summary = {t: statistics.median(row[f"ratio_{t}"] for row in rounds) for t in ("1", "2")}
     stored = stored_rates(args.rev, args.n)
-    for t in ("1", "2"):
-        line = f"{t} thread(s): median ratio {summary[t]:.3f}"
-        if t in stored and args.n == 256:
-            line += (f"; the target {TARGET[t]:.2e} is {TARGET[t] / stored[t]:.3f} x the {stored[t]:.3e} "
-                     f"that {args.rev}'s bench/results/engine.json holds")
-        print(line)
-    args.output.write_text(json.dumps({"rev": args.rev, "n": args.n, "repeats": args.repeats, "rounds": rounds,
-                                       "median_ratio": summary, "rev_stored_rates": stored}, indent=2) + "\n")
-
+    scenes = {}
+    for scene, rows in rounds.items():
+        summary = {t: statistics.median(row[f"ratio_{t}"] for row in rows) for t in ("1", "2")}
+        spread = {t: [min(row[f"ratio_{t}"] for row in rows), max(row[f"ratio_{t}"] for row in rows)]
+                  for t in ("1", "2")}
+        scenes[scene] = {"rounds": rows, "median_ratio": summary, "ratio_range": spread}
+        for t in ("1", "2"):
+            line = (f"{scene}, {t} thread(s): median ratio {summary[t]:.3f} "
+                    f"(rounds {spread[t][0]:.3f} to {spread[t][1]:.3f})")
+            if scene == "gspm-blast" and t in stored and args.n == 256:
+                line += (f"; the target {TARGET[t]:.2e} is {TARGET[t] / stored[t]:.3f} x the {stored[t]:.3e} "
+                         f"that {args.rev}'s bench/results/engine.json holds")
+            print(line)
+    args.output.write_text(json.dumps({"rev": args.rev, "n": args.n, "repeats": args.repeats, "scenes": scenes,
+                                       "rev_stored_rates": stored}, indent=2) + "\n")
 
 if __name__ == "__main__":
     main()

@@ -60,17 +60,22 @@ def engine_table(d) -> list[str]:
 
 
 def against_table(d) -> list[str]:
-    rows = [[i + 1, f"{r['ratio_1']:.3f}", f"{r['ratio_2']:.3f}"] for i, r in enumerate(d["rounds"])]
-    rows.append(["median", f"**{d['median_ratio']['1']:.3f}**", f"**{d['median_ratio']['2']:.3f}**"])
+    names = {"gspm-blast": "full GSPM step", "hydro-central": "central hydrodynamics"}
+    rows = []
+    for scene, s in d["scenes"].items():
+        rows += [[names.get(scene, scene), i + 1, f"{r['ratio_1']:.3f}", f"{r['ratio_2']:.3f}"]
+                 for i, r in enumerate(s["rounds"])]
+        rows.append([names.get(scene, scene), "median", f"**{s['median_ratio']['1']:.3f}**",
+                     f"**{s['median_ratio']['2']:.3f}**"])
     stored = d.get("rev_stored_rates", {})
-    out = [f"**Against revision {d['rev']}**, the same full GSPM step at {d['n']}² run in alternating rounds "
+    out = [f"**Against revision {d['rev']}**, each scene's full step at {d['n']}² run in alternating rounds "
            f"(median of {d['repeats']} per round): this tree's rate over {d['rev']}'s. Regenerate: "
            f"`python bench/against.py --rev {d['rev']}` → `bench/results/against.json`.", ""]
-    out += _table(["round", "1 thread", "2 threads"], rows)
+    out += _table(["scene", "round", "1 thread", "2 threads"], rows)
     if stored:
-        out += ["", f"{d['rev']}'s own stored rates were {_rate(stored['1'])} (1 thread) and {_rate(stored['2'])} "
-                "(2 threads) on the machine of its day; the ratios compare the two engines on one machine in one "
-                "hour, which an absolute rate on a shared machine cannot."]
+        out += ["", f"{d['rev']}'s own stored rates of the full GSPM step were {_rate(stored['1'])} (1 thread) and "
+                f"{_rate(stored['2'])} (2 threads) on the machine of its day; the ratios compare the two engines on "
+                "one machine in one hour, which an absolute rate on a shared machine cannot."]
     return out
 
 
