@@ -116,7 +116,7 @@ accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accura
     t_end: 0.4
     step_cap: 3.0         # a run past 3x the steps of a stable one has blown up: recorded as unstable
     columns: [40, 80, 160, 320]
-    configurations:       # a subset of the full product, so that the study runs in about 15 min on 2 cores
+    configurations:       # a subset of the full product: the study runs in about 4 min on 2 cores
       - {kernel: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4], h_over_dx: [1.2], xi: [1.0, 0.5], stress: [central], beta: [0.1]}
       - {kernel: [cubic, quintic, wendland-c4], h_over_dx: [1.0, 1.5], xi: [0.5], stress: [central], beta: [0.1]}
       - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [0.5], stress: [artificial, artificial-switch, riemann], beta: [0.1]}
