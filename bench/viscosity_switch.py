@@ -1,7 +1,8 @@
 """What the artificial stress's viscosity switch buys and costs: constant alpha = 1 against the switch.
 
 Sod tube (spmrepro/experiments/shock_tube.py): the density L1 error averaged over four interface positions
-within a lattice cell, at each resolution, and the velocity overshoot behind the shock. Fixed-width pulse
+within a lattice cell, at each resolution, and the velocity overshoot behind the shock; also with the
+switch's ceiling alpha_max = 1 in place of its default 2. Fixed-width pulse
 (the accuracy-cost atlas's, spmrepro/atlas/pulse.py: truncated Gaussian, h = 1.2 dx, xi = 1/2, beta = 0.1):
 the relative L1 error at each resolution. For every run its steps and wall seconds (the switch changes the
 time step through the signal speed; its per-particle cost is one more table column and one ODE).
@@ -33,7 +34,9 @@ from spmrepro.sim.scene import apply_overrides, build_scene, read_scene_yaml  # 
 from spmrepro.sim.terms.viscosity_switch import ViscositySwitch  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results" / "viscosity_switch.json"
-SCHEMES = {"constant": {}, "switch": {"viscosity_switch": ViscositySwitch()}}
+SCHEMES = {"constant": {}, "switch": {"viscosity_switch": ViscositySwitch()},
+           "switch, alpha_max = 1": {"viscosity_switch": ViscositySwitch(alpha_max=1.0)}}
+SOD_ONLY = ("switch, alpha_max = 1",)  # why the switch's ceiling is 2 (terms/viscosity_switch.py): Sod only
 
 
 def sod(columns: int, scheme: str) -> dict:
@@ -75,6 +78,8 @@ def main() -> None:
     rows = []
     for test, columns in [("sod", c) for c in args.sod] + [("pulse", c) for c in args.pulse]:
         for scheme in SCHEMES:
+            if test == "pulse" and scheme in SOD_ONLY:
+                continue
             rows.append(sod(columns, scheme) if test == "sod" else pulse(columns, scheme))
             print(json.dumps({k: v for k, v in rows[-1].items() if k != "l1_density_by_phase"}), flush=True)
     RESULTS.write_text(json.dumps({"rows": rows, "load": os.getloadavg()}, indent=1) + "\n")
