@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 
 from spmrepro.atlas.pulse import relative_l1, run_overrides  # noqa: E402
 from spmrepro.config import read_yaml  # noqa: E402
-from spmrepro.experiments.shock_tube import ShockTube, exact_solution, hydro_physics, phase_mean_error  # noqa: E402
+from spmrepro.experiments.shock_tube import ShockTube, exact_solution, hydro_physics, phase_runs  # noqa: E402
 from spmrepro.experiments.snapshot import load_snapshot  # noqa: E402
 from spmrepro.sim.run import run_scene  # noqa: E402
 from spmrepro.sim.scene import apply_overrides, build_scene, read_scene_yaml  # noqa: E402
@@ -42,10 +42,10 @@ SOD_ONLY = ("switch, alpha_max = 1",)  # why the switch's ceiling is 2 (terms/vi
 def sod(columns: int, scheme: str) -> dict:
     physics = hydro_physics(**SCHEMES[scheme])
     t0 = time.perf_counter()
-    errors = phase_mean_error(physics, columns)
+    runs = phase_runs(physics, columns)
     seconds = time.perf_counter() - t0
-    engine = ShockTube(columns=columns).run(physics)
-    s = engine.state
+    errors = [error for error, _ in runs]
+    s = runs[0][1].state  # the interface at a cell boundary
     v_star = exact_solution(np.array([0.1]), s.t)[1][0]
     return {"test": "sod", "columns": columns, "scheme": scheme, "l1_density": float(np.mean(errors)),
             "l1_density_by_phase": errors, "v_max_over_star": float(s.v[:, 0].max() / v_star),
@@ -57,8 +57,8 @@ def pulse(columns: int, scheme: str) -> dict:
     spec = read_yaml(ROOT / "config" / "config.yaml")["accuracy_cost"]["pulse"]
     run = {"kernel": "truncated-gaussian", "h_over_dx": 1.2, "xi": 0.5, "stress": "artificial", "beta": 0.1,
            "columns": columns}
-    extra = ["physics.viscosity_switch={}"] if scheme == "switch" else []
-    cfg = apply_overrides(read_scene_yaml(ROOT / spec["scene"]), run_overrides(spec, run) + extra)
+    run["stress"] = {"constant": "artificial", "switch": "artificial-switch"}[scheme]  # the atlas's treatments
+    cfg = apply_overrides(read_scene_yaml(ROOT / spec["scene"]), run_overrides(spec, run))
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
         summary = run_scene(build_scene(cfg), Path(out), progress=False)

@@ -13,7 +13,7 @@ import yaml
 from spmrepro.atlas.pulse import relative_l1, run_overrides
 from spmrepro.config import read_yaml
 from spmrepro.errors import InputError
-from spmrepro.experiments.shock_tube import ShockTube, exact_solution, hydro_physics, phase_mean_error, star_state
+from spmrepro.experiments.shock_tube import ShockTube, exact_solution, hydro_physics, phase_runs, star_state
 from spmrepro.experiments.snapshot import load_snapshot
 from spmrepro.sim.run import run_scene
 from spmrepro.sim.scene import apply_overrides, build_scene, read_scene_yaml
@@ -28,7 +28,8 @@ def test_the_switch_captures_the_sod_shock_with_an_l1_error_no_worse():
     phases. The paired ratio varies over the phases with a standard deviation of 0.01 to 0.02 (100, 200 and
     400 columns: `python bench/viscosity_switch.py`), so the mean of four has a standard error of at most
     0.01: "no worse" is a mean ratio below 1 + 2 x 0.01."""
-    constant, switch = (np.array(phase_mean_error(hydro_physics(**s))) for s in ({}, {"viscosity_switch": SWITCH}))
+    constant, switch = (np.array([e for e, _ in phase_runs(hydro_physics(**s))])
+                        for s in ({}, {"viscosity_switch": SWITCH}))
     assert np.mean(switch / constant) <= 1.02, (switch, constant)
 
 
@@ -65,12 +66,12 @@ def test_alpha_stays_between_its_floor_and_alpha_max():
 
 
 def pulse_scene(columns, switch):
-    """The atlas's pulse run (kernel truncated-gaussian, h = 1.2 dx, xi = 1/2, beta = 0.1, artificial stress)."""
+    """The atlas's pulse run (kernel truncated-gaussian, h = 1.2 dx, xi = 1/2, beta = 0.1), artificial stress
+    with or without the switch (the atlas's treatments artificial-switch and artificial)."""
     spec = read_yaml(ROOT / "config" / "config.yaml")["accuracy_cost"]["pulse"]
-    run = {"kernel": "truncated-gaussian", "h_over_dx": 1.2, "xi": 0.5, "stress": "artificial", "beta": 0.1,
-           "columns": columns}
-    return apply_overrides(read_scene_yaml(ROOT / spec["scene"]),
-                           run_overrides(spec, run) + (["physics.viscosity_switch={}"] if switch else []))
+    run = {"kernel": "truncated-gaussian", "h_over_dx": 1.2, "xi": 0.5,
+           "stress": "artificial-switch" if switch else "artificial", "beta": 0.1, "columns": columns}
+    return apply_overrides(read_scene_yaml(ROOT / spec["scene"]), run_overrides(spec, run))
 
 
 @pytest.fixture(scope="module")

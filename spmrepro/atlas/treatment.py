@@ -7,6 +7,8 @@ use (the `stress` choice): each label's scene settings, and a run's label read b
 """
 from __future__ import annotations
 
+from functools import cache
+
 from ..errors import InputError
 
 TREATMENTS = {   # label: {scene key: its value as `--set` takes it}
@@ -23,17 +25,26 @@ def overrides(label: str) -> list[str]:
     return [f"{key}={value}" for key, value in TREATMENTS[label].items()]
 
 
-def treatment(scene) -> str:
-    """The label of a run from its scene (a Snapshot: `setting` reads the resolved scene): the treatment
-    whose settings, resolved against the scene schema, it has at every key of KEYS."""
+@cache
+def _resolved() -> tuple[tuple[tuple, str], ...]:
+    """(each treatment's values at KEYS, resolved against the scene schema, its label)."""
     from ..experiments.snapshot import Snapshot
     from ..sim.scene import apply_overrides
 
-    found = tuple(scene.setting(key) for key in KEYS)
+    resolved = []
     for label in TREATMENTS:
         settings = Snapshot()
         settings.scene = apply_overrides({}, overrides(label))
-        if tuple(settings.setting(key) for key in KEYS) == found:
+        resolved.append((tuple(settings.setting(key) for key in KEYS), label))
+    return tuple(resolved)
+
+
+def treatment(scene) -> str:
+    """The label of a run from its scene (a Snapshot: `setting` reads the resolved scene): the treatment
+    whose settings, resolved against the scene schema, it has at every key of KEYS."""
+    found = tuple(scene.setting(key) for key in KEYS)
+    for values, label in _resolved():
+        if values == found:
             return label
     raise InputError("the run's scene is none of the atlas's treatments ("
                      + ", ".join(f"{key} = {value!r}" for key, value in zip(KEYS, found)) + ")")

@@ -72,14 +72,15 @@ def density_error(engine: Engine, interface: float = 0.0) -> float:
     return float(np.mean(np.abs(s.rho[inside] - exact)))
 
 
-def phase_mean_error(physics: Physics, columns: int = 200, phases=(0.0, 0.25, 0.5, 0.75)) -> list[float]:
-    """E at each interface offset (in lattice spacings) within a cell: where the interface falls relative to
-    the lattice moves E by about a third, so a comparison between schemes averages over these."""
-    errors = []
+def phase_runs(physics: Physics, columns: int = 200, phases=(0.0, 0.25, 0.5, 0.75)) -> list[tuple[float, Engine]]:
+    """(E, the engine at t_end) at each interface offset (in lattice spacings) within a cell: where the interface
+    falls relative to the lattice moves E by about a third, so a comparison between schemes averages over these."""
+    runs = []
     for phase in phases:
         tube = ShockTube(columns=columns, interface=phase / columns)
-        errors.append(density_error(tube.run(physics), tube.interface))
-    return errors
+        engine = tube.run(physics)
+        runs.append((density_error(engine, tube.interface), engine))
+    return runs
 
 
 def _pressure_function(p, rho, P, c):

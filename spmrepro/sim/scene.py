@@ -29,9 +29,9 @@ from ..errors import InputError
 from ..kernels import get_kernel
 from .effects import Adiabatic, Cleaning, Drag, Isothermal, TanhGravity
 from .engine import Physics
-from .terms.viscosity_switch import ViscositySwitch
 from .state import BOUNDARY_KINDS, Box, State, gauss_to_hl, lattice_positions, particle_state
 from .terms import STRESS_KINDS
+from .terms.viscosity_switch import ViscositySwitch
 
 SCHEMA_FILE = importlib.resources.files(__package__) / "scene.schema.yaml"
 DEFAULT_NAME = "scene"   # the name of a scene given as a dict without one (a file's default is its stem)
