@@ -60,7 +60,7 @@ WITHOUT = {
                      [], ["VOL", "CS2"], [], ["reconstruct", "is_shock", "gradients"]),
     "riemann and artificial": (FULL, Physics(stress="central", eos=Adiabatic(1.4), cleaning=Cleaning()), [],
                                ["SQRT_RHO", "CS2"], [],
-                               ["compressive_states", "acoustic_start", "iterate_pressure", "riemann_magnetic_stress"]),
+                               ["compressive_states", "pressure_start", "iterate_pressure", "riemann_magnetic_stress"]),
     "artificial": (Physics(eos=Adiabatic(1.4), **ART), Physics(stress="central", eos=Adiabatic(1.4)), [],
                    ["CS2", "U"], [], ["artificial_viscosity", "artificial_resistivity", "artificial_conduction",
                                       "fast_speed_along"]),

@@ -1,8 +1,10 @@
 """Pairwise Riemann solver and method of characteristics (physics §6.4, §6.5)."""
 import math
 
+import numpy as np
 import pytest
 
+from spmrepro.sim import riemann
 from spmrepro.sim.riemann import alfven_star, star_velocity, total_pressure_star
 
 
@@ -72,10 +74,44 @@ def test_moc_returns_upwind_state_of_simple_alfven_wave(sign_b):
 @pytest.mark.parametrize("gamma", [1.0, 1.4, 5.0 / 3.0])
 @pytest.mark.parametrize("ratio", [0.6, 1.5])
 def test_near_equal_states_match_the_exact_branches(gamma, ratio):
-    """The Taylor form used for |P*/P - 1| < 1e-3 agrees with the pow/log branches of weak waves."""
+    """The Taylor form used for |P*/P - 1| < 1e-3 agrees with the pow/log branches of weak waves (here the
+    jump, 1e-4, is below START_LIMIT: the second-order start is the answer)."""
     c = math.sqrt(gamma)
     # a weak jump solved with the series, against the same problem scaled up (series never used)
     weak = total_pressure_star(1.0, 0.0, c, gamma, 1.0 + 1e-4 * (ratio - 1), 0.0, c, gamma)
-    assert weak == pytest.approx(1.0 + 0.5e-4 * (ratio - 1), rel=1e-8)  # acoustic: P* = mean to O(jump^2)
+    assert weak == pytest.approx(1.0 + 0.5e-4 * (ratio - 1), rel=1e-8)  # P* = mean to O(jump^2)
     strong = total_pressure_star(1.0, 0.0, c, gamma, ratio, 0.0, c * math.sqrt(ratio), gamma)
     assert 1.0 < strong < ratio or ratio < strong < 1.0
+
+
+
+
+def _start_errors(jump, gamma_l, gamma_r):
+    """|P*_start - P*| / P* of the second-order start, and whether it asks to be iterated, for 300 random
+    compressive problems whose pressures and acoustic P* lie within `jump` (relative) of each other (the
+    same problems for every jump, scaled), P* iterated to convergence from the start."""
+    rng = np.random.default_rng(1)
+    errors, iterated = [], []
+    for u_r, u_star, cl, cr in zip(*(rng.uniform(lo, hi, 300) for lo, hi in ((-1, 1), (-1, 1), (0.5, 2), (0.5, 2)))):
+        pl, pr, p0 = 1.0, 1.0 + jump * u_r, 1.0 + jump * u_star
+        dv = (p0 - pl) / cl + (p0 - pr) / cr  # v_L - v_R of that acoustic balance
+        args = (pl, 0.5 * dv, cl, gamma_l, pr, -0.5 * dv, cr, gamma_r)
+        p, iterate = riemann.pressure_start(*args)
+        exact = p
+        for _ in range(50):
+            exact, _ = riemann.pressure_update(exact, *args)
+        errors.append(abs(p - exact) / exact)
+        iterated.append(iterate)
+    return np.array(errors), np.array(iterated)
+
+
+@pytest.mark.parametrize("gammas", [(1.4, 1.4), (1.0, 1.0), (1.2, 1.9)])
+def test_second_order_start_is_within_the_iteration_tolerance_below_its_limit(gammas):
+    """Where the start is taken as the answer (jumps below START_LIMIT) it is as close to the converged P* as
+    the iteration's own stopping rule (RELATIVE_TOLERANCE), and its error falls as the jump cubed."""
+    errors, iterated = _start_errors(riemann.START_LIMIT, *gammas)
+    assert (~iterated).sum() > 100
+    assert errors[~iterated].max() < riemann.RELATIVE_TOLERANCE
+    half, _ = _start_errors(0.5 * riemann.START_LIMIT, *gammas)
+    ratio = np.median(errors / half)
+    assert 8.0 / 1.1 < ratio < 8.0 * 1.1  # third order: halving the jump divides the error by 8

@@ -262,7 +262,7 @@ def pair_block(c, {block_args}):
     w[Q : Q + CHUNK] per quantity Q (SCRATCH), at offsets fixed at compile time so that LLVM can prove the
     rows apart and vectorise the arithmetic. Per chunk: the pairs taken and their separations (scalar);
     distances and both sides' kernel slopes (vectorised); the partners' table values gathered into rows
-    (scalar); for the riemann stress the reconstruction and the acoustic P* (vectorised), then the
+    (scalar); for the riemann stress the reconstruction and the second-order start of P* (vectorised), then the
     iteration for the few pairs that need it (scalar); the pair terms (vectorised); and the sums and the
     scatter, in row order (scalar), so every sum is taken in the same order whatever the thread count.
     """

@@ -1,6 +1,6 @@
 """Pairwise Riemann problems of GSPM (physics §6.4, §6.5), as numba scalar functions.
 
-`total_pressure_star` (`acoustic_start`, then `iterate_pressure` where the start is not exact): the
+`total_pressure_star` (`pressure_start`, then `iterate_pressure` where the start is not exact): the
 compressive 1D problem along the pair axis, unknowns (rho, v_par) with total pressure
 P_t = P + B_perp^2/2 (HL units) and an effective index Gamma = rho c_perp^2 / P_t per side; the
 two-shock/rarefaction iteration of van Leer as written in [CW03] eqs 17-23 (physics §6.4).
@@ -19,7 +19,7 @@ RIEMANN_ITERATIONS = 5
 RELATIVE_TOLERANCE = 1e-6
 PRESSURE_FLOOR = 1e-12
 NEAR_ONE = 1e-3
-ACOUSTIC_LIMIT = 1e-3
+START_LIMIT = 1e-2
 
 
 @numba.njit(inline="always")
@@ -48,32 +48,48 @@ def _wave(x, c, gam):
 
 
 @numba.njit(inline="always")
-def acoustic_start(pl, vl, cl, pr, vr, cr):
-    """The acoustic (linearised) P* of the compressive problem, and whether it must be iterated (physics §6.4).
+def pressure_start(pl, vl, cl, gl, pr, vr, cr, gr):
+    """P* of the compressive problem to second order in the jumps, and whether it must be iterated
+    (physics §6.4).
 
-    The start is exact to O(jump^2): where it lies within ACOUSTIC_LIMIT of both sides' pressures that is
-    below the iteration's tolerance and it is the answer. Written without branches (a select and `&`) so
-    that the pair loop computes it for a chunk of pairs in one vectorised loop.
+    To first order in d_K = P*/P_K - 1 both wave branches are W_K = C_K (1 + a_K d_K / 2), a_K =
+    (Gamma_K + 1) / (2 Gamma_K). The acoustic P*_0 solves the linear balance; its second-order correction is
+    eps = [C_L C_R / (C_L + C_R)] sum_K a_K (P*_0 - P_K)^2 / (2 P_K C_K). The start's error is O(jump^3)
+    (the branches differ at second order in d): where it lies within START_LIMIT of both sides' pressures,
+    that is below the iteration's tolerance and it is the answer. Written without branches (selects and `&`)
+    so that the pair loop computes it for a chunk of pairs in one vectorised loop.
     """
     floor = PRESSURE_FLOOR * min(pl, pr)
-    p = max(floor, (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr))
-    acoustic = (abs(p - pl) < ACOUSTIC_LIMIT * pl) & (abs(p - pr) < ACOUSTIC_LIMIT * pr)
-    return p, not acoustic
+    p0 = (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr)
+    dl = p0 - pl
+    dr = p0 - pr
+    al = (gl + 1.0) / (2.0 * gl)
+    ar = (gr + 1.0) / (2.0 * gr)
+    eps = cl * cr / (cl + cr) * (al * dl * dl / (2.0 * pl * cl) + ar * dr * dr / (2.0 * pr * cr))
+    p = max(floor, p0 + eps)
+    exact = (abs(p - pl) < START_LIMIT * pl) & (abs(p - pr) < START_LIMIT * pr)
+    return p, not exact
+
+
+@numba.njit(inline="always")
+def pressure_update(p, pl, vl, cl, gl, pr, vr, cr, gr):
+    """One update of P* in the two-shock/rarefaction iteration ([CW03] eqs 17-23, physics §6.4), and whether
+    it has converged: |dP*| < RELATIVE_TOLERANCE P*."""
+    floor = PRESSURE_FLOOR * min(pl, pr)
+    wl, zl = _wave(p / pl, cl, gl)
+    wr, zr = _wave(p / pr, cr, gr)
+    vls = vl - (p - pl) / wl
+    vrs = vr + (p - pr) / wr
+    p_new = max(floor, p - zl * zr * (vrs - vls) / (zl + zr))
+    return p_new, abs(p_new - p) < RELATIVE_TOLERANCE * p
 
 
 @numba.njit(inline="always")
 def iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr):
-    """P* by the two-shock/rarefaction iteration from the start p ([CW03] eqs 17-23, physics §6.4), until
-    |dP*| < 1e-6 P* or RIEMANN_ITERATIONS updates ([I02]: 5 are enough)."""
-    floor = PRESSURE_FLOOR * min(pl, pr)
+    """P* by the two-shock/rarefaction iteration from the start p, until |dP*| < 1e-6 P* or
+    RIEMANN_ITERATIONS updates ([I02]: 5 are enough)."""
     for _ in range(RIEMANN_ITERATIONS):
-        wl, zl = _wave(p / pl, cl, gl)
-        wr, zr = _wave(p / pr, cr, gr)
-        vls = vl - (p - pl) / wl
-        vrs = vr + (p - pr) / wr
-        p_new = max(floor, p - zl * zr * (vrs - vls) / (zl + zr))
-        converged = abs(p_new - p) < RELATIVE_TOLERANCE * p
-        p = p_new
+        p, converged = pressure_update(p, pl, vl, cl, gl, pr, vr, cr, gr)
         if converged:
             break
     return p
@@ -81,13 +97,13 @@ def iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr):
 
 @numba.njit(cache=True, inline="always")
 def total_pressure_star(pl, vl, cl, gl, pr, vr, cr, gr):
-    """P* of the compressive Riemann problem (the pair force needs only P*; physics §6.4): the acoustic start,
+    """P* of the compressive Riemann problem (the pair force needs only P*; physics §6.4): the second-order start,
     iterated where it is not exact. The pair loop calls the two parts in separate passes over a chunk.
 
     pl, pr: total pressures; vl, vr: velocities along the axis; cl, cr: Lagrangian impedances
     C = rho c_perp; gl, gr: effective indices Gamma (1 for isothermal gas with B_perp = 0).
     """
-    p, iterate = acoustic_start(pl, vl, cl, pr, vr, cr)
+    p, iterate = pressure_start(pl, vl, cl, gl, pr, vr, cr, gr)
     if iterate:
         p = iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr)
     return p

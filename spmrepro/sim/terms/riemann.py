@@ -1,7 +1,7 @@
 """The Riemann stress of GSPM (eq 9, physics §6.4-6.6): g_ab T*.e from each pair's Riemann problem.
 
 A pass over the chunk's pairs sets up the compressive problem along e (the states of both sides, first
-order or reconstructed, reconstruction.py) and its acoustic start (sim/riemann.py); a second iterates
+order or reconstructed, reconstruction.py) and its second-order start (sim/riemann.py); a second iterates
 the few pairs whose start is not exact. With a field, B*_perp comes from the Alfven characteristics and
 the solver's dissipation of the field is a resistivity |B_par| rhobar^-5/2 Fbar (forces.riemann_resistivity).
 """
@@ -40,7 +40,7 @@ vpar_b = vbx * ex + vby * ey
 """, bperp, states, """
 pt_l, c_l, g_l, pt_r, c_r, g_r = compressive_states(gamma, rho_r, rho_l, p_r, p_l, bperp_a,
                                                     bperp_b)
-p_star, iterate = acoustic_start(pt_l, v_l, c_l, pt_r, v_r, c_r)
+p_star, iterate = pressure_start(pt_l, v_l, c_l, g_l, pt_r, v_r, c_r, g_r)
 w[P_STAR + j] = p_star
 w[ITERATE + j] = 1.0 if iterate else 0.0
 w[PT_L + j] = pt_l
