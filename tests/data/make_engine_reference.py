@@ -21,6 +21,15 @@ introduced it, on one thread:
     NUMBA_NUM_THREADS=1 python tests/data/make_engine_reference.py --restep riemann-first-order-walls \
         artificial-blast-walls hydrostatic
 
+The scenes with the riemann stress (gspm-blast, riemann-isothermal-xi-paper, riemann-first-order-walls,
+riemann-hydro-adiabatic, riemann-mhd-zero-field and the blast-wave, colliding-flows and hydrostatic
+experiments) are stepped again the same way by the code of the commit that gave the Riemann solver its
+second-order start and its two-rarefaction start (physics §6.4). Against the hand-written engine's arrays
+they differ by at most 8e-7 of an array's largest magnitude (the start taken as the answer within 1e-2 of
+both pressures, error below 1.4e-7 of P*), except colliding-flows at 1.7e-2: there the receding flows at the
+periodic boundary are a strong rarefaction whose P* the hand-written engine left unconverged after 5 updates
+from the floored acoustic start; the stepped arrays equal those of 60 updates bit for bit.
+
 tests/test_sim_regression.py builds each stored scene with the current code, starts it from the stored initial
 state, takes the same number of steps and compares every array. Each scene is 16^2 particles and
 STEPS steps, so that shocks, walls, the second-order limiter and the density iteration are all exercised.
