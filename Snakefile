@@ -29,6 +29,8 @@ include: "workflow/rules/checks.smk"
 include: "workflow/rules/bench.smk"
 # The accuracy-cost atlas: its own target `accuracy_cost`, not part of `all`.
 include: "workflow/rules/atlas.smk"
+# The particle experiments at several resolutions: its own target `convergence`, not part of `all`.
+include: "workflow/rules/convergence.smk"
 
 
 rule all:

@@ -79,15 +79,21 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
   hydrostatic:            # Fig 10: g_x = -2 tanh x, walls, drag, until max|v| < 1e-3
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
-    # at most t = 20: the drag (per step) makes the relaxation diffusive, e-folding in t ~ 6 at beta = 0.01
-    # (bulk residual of xi = 1/2 at beta = 0.01: 1.4 % at t = 20, max|v| still 3.4e-3); only xi = 1, beta = 0.1
-    # reaches max|v| < 1e-3 before (t = 17.2) (each run's summary.json says which end it reached; physics §12).
+    # Each run ends by the paper's rule, max|v| < 1e-3 (the scene's run.stop_when); run.t_end = 60 only caps it.
+    # The drag (per step) over-damps the relaxation: max|v| decays with e-folding times of 7 to 18 (an exponential
+    # fitted to each run's history_v_max over t > 8), so the rule is met near t ~ 23-28 (each run's summary.json
+    # says which end it reached).
     # Mean spacing 0.04 (the scene file's 0.02, 5000 particles, costs ~8x: 4x the particles, 2x the steps)
-    set: {run.t_end: 20.0, particles.settled.count: [100, 12]}
+    set: {run.t_end: 60.0, particles.settled.count: [100, 12]}
   blast_wave:             # Fig 11: adiabatic, t = 0.03, the paper's 512^2 (the scene file's lattice)
     scene: config/scenes/blast-wave.yaml
     sweep: {xi: [1.0, 0.5]}
     threads: 2
+convergence:              # the runs above at several resolutions: `snakemake --cores 2 convergence`, not part of `all`
+  colliding_flows:        # particles.settled.count of each: mean spacing 0.025, 0.0125 (the default above), 0.0083, 0.005
+    counts: [[280, 5], [560, 10], [840, 15], [1400, 25]]
+  hydrostatic:            # mean spacing 0.08, 0.04 (the default above), 0.028, 0.02
+    counts: [[50, 6], [100, 12], [140, 18], [200, 25]]
 accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accuracy_cost`, not part of `all`
   linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
     kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]

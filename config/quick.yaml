@@ -25,3 +25,6 @@ accuracy_cost:            # the atlas's code path at CI size
   report:
     comparisons:
       - {beta: 0.01, xi: 1.0, base: [cubic, 1.2], other: [quintic, 1.2]}
+convergence:              # the study's code path at CI size: three tiny resolutions, one run each
+  colliding_flows: {counts: [[140, 3], [168, 3], [224, 4]], sweep: {xi: [1.0], beta: [0.1]}}
+  hydrostatic: {counts: [[25, 3], [38, 5], [50, 6]], sweep: {xi: [1.0], beta: [0.1]}}

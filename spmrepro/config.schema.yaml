@@ -117,6 +117,17 @@ properties:
                 other: {description: "[kernel, h/dx]", type: array, minItems: 2, maxItems: 2}
                 mode: {enum: [slow, fast]}
                 region: {type: string}
+  convergence:
+    description: >
+      The colliding flows and the hydrostatic test at several resolutions (workflow/rules/convergence.smk,
+      spmrepro/checks/convergence.py): each experiment's runs of `simulate` (its scene, overrides, sweep) once
+      per particles.settled.count listed, their claims measures against resolution, and the default
+      resolution they justify.
+    type: object
+    additionalProperties: false
+    properties:
+      colliding_flows: {$ref: "#/$defs/resolutions"}
+      hydrostatic: {$ref: "#/$defs/resolutions"}
   linear:
     type: object
     additionalProperties: false
@@ -269,6 +280,19 @@ $defs:
       dxi: {type: number, exclusiveMinimum: 0, maximum: 0.5}
       n_grid: {$ref: "#/$defs/count"}
       norm: {$ref: "#/$defs/norm"}
+  resolutions:
+    type: object
+    additionalProperties: false
+    required: [counts]
+    properties:
+      counts:
+        description: "the particles.settled.count [nx, ny] of each resolution"
+        type: array
+        minItems: 2
+        items: {type: array, minItems: 2, maxItems: 2, items: {type: integer, minimum: 1}}
+      sweep:
+        description: "the runs at each resolution (default: the experiment's sweep under simulate)"
+        $ref: "#/$defs/experiment/properties/sweep"
   experiment:
     type: object
     additionalProperties: false

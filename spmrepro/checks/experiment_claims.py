@@ -220,7 +220,29 @@ def colliding_flows_claims(scan):
                         "c_a/2 = {ca_half:.2f}; "
                         "plateau {mean:.2f}", values,
                         f"front beyond {UPSTREAM_H:g} h of the exact shock", _upstream(r), FRONT_BASIS))
+    rows += _momentum_rows(scan, "collide-xi-momentum", "5.2 / Fig 9", "M u", "the inflow speed u", "")
     return rows
+
+
+def _momentum_rows(scan, rid, section, unit, speed, y_note):
+    """A finding row: the momentum |p - p_start| each run gained (the xi term does not conserve it), in `unit`."""
+    runs = [r for r in _runs(scan) if np.isfinite(r.get("momentum_max", np.nan))]
+    if not runs:
+        return []
+    values, parts = {}, []
+    for r in runs:
+        tag = key("xi", r["xi"], "b", r["beta"])
+        values.update({key(tag, "xi"): r["xi"], key(tag, "beta"): r["beta"], key(tag, "final"): r["momentum_final"],
+                       key(tag, "max"): r["momentum_max"], key(tag, "yf"): r["momentum_y_final"],
+                       key(tag, "ymax"): r["momentum_y_max"]})
+        parts.append(f"xi = {{{key(tag, 'xi')}:g}}, beta = {{{key(tag, 'beta')}:g}}: {{{key(tag, 'final')}:.1e}} at "
+                     f"the end, at most {{{key(tag, 'max')}:.1e}} (y alone {{{key(tag, 'yf')}:.1e}}, at most "
+                     f"{{{key(tag, 'ymax')}:.1e}})")
+    return [finding(rid, section, "The paper does not report the momentum the xi term injects (the term does not "
+                    "conserve momentum by construction)", "not stated",
+                    f"momentum gained since the start, |p - p_start| / ({unit}): " + "; ".join(parts), values,
+                    f"a diagnostic: M is the total mass, {speed} the scale of the flow; from the run's per-step "
+                    "momentum (its history)" + y_note)]
 
 
 # -- §5.3 hydrostatic -------------------------------------------------------------------------------------
@@ -248,6 +270,15 @@ def _residual_profile(scan, i, n_bins=4):
     edges = np.linspace(0.0, scan.spec["half_width"], n_bins + 1)
     which = np.clip(np.digitize(np.abs(x[keep]), edges) - 1, 0, n_bins - 1)
     return edges, [float(np.median(res[keep][which == b])) for b in range(n_bins)]
+
+
+def _relaxed(runs):
+    """Whether the (index, run) pairs ended by the paper's rule max|v| < 1e-3 or at the cap run.t_end, in words."""
+    capped = [r for _, r in runs if r["t_end"] is not None and r["t"] >= r["t_end"] * (1 - 1e-9)]
+    if not capped:
+        return "every run ended by the paper's rule max|v| < 1e-3"
+    return (f"{len(capped)} of the runs stopped at the cap t = {capped[0]['t_end']:g} before the paper's rule "
+            "max|v| < 1e-3, so they may not be relaxed")
 
 
 def hydrostatic_claims(scan):
@@ -288,8 +319,7 @@ def hydrostatic_claims(scan):
                         "residual panel, which shows every particle of both runs, so its range is that of the xi = 1 "
                         "run. A panel "
                         "cut to +-0.3 would resolve 0.6 %, and the beta = 0.01 bowl would be seen. The bowl is far "
-                        "above the particles' scatter; the runs stop at the t = 20 cap, not at the paper's max|v| "
-                        "< 1e-3, and runs to that rule would say whether it is relaxed"))
+                        "above the particles' scatter; " + _relaxed(halves)))
     for beta, panel in ((0.1, "a"), (0.01, "b")):
         _, r = _find(scan, beta=beta, xi=1.0)
         if r:
@@ -314,6 +344,8 @@ def hydrostatic_claims(scan):
                         "|centre residual| larger at the lower beta by more than {lw:.2f} %",
                         abs(values["c2"]) > abs(values["c1"]) + values["lw"],
                         "prominent as Fig 10b shows it: by more than one line width of its residual panel"))
+    rows += _momentum_rows(scan, "hydro-xi-momentum", "5.3 / Fig 10", "M c", "the sound speed c",
+                           "; gravity and the walls act along x, so p_y alone is the xi term's, less what the drag damps")
     return rows
 
 
@@ -396,7 +428,9 @@ BUILDERS = {"isolated_wave": isolated_wave_claims, "colliding_flows": colliding_
 
 
 # measures the rows read that older data files lack (a data file made before the analysis measured them)
-NEEDED = {"isolated_wave": ("fwhm", "fwhm_exact"), "colliding_flows": ("disturbance_x_left", "disturbance_x_right")}
+NEEDED = {"isolated_wave": ("fwhm", "fwhm_exact"),
+          "colliding_flows": ("disturbance_x_left", "disturbance_x_right", "momentum_max", "settled_count"),
+          "hydrostatic": ("momentum_max", "settled_count")}
 
 
 def experiment_claims(scans: dict) -> list[dict]:

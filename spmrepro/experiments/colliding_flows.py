@@ -16,6 +16,11 @@ Measures per run (the analysis window is |x| < 1; the scene's periodic seam lies
                               signal the collision sent upstream. The shock alone gives u + V = 4; [I15] finds
                               waves faster than u = 3.75 against the flow for xi = 1 at beta = 0.01, and the
                               linear analysis bounds their speed by the compressible mode's maximum (~ c_a/2).
+  mean_spacing, settled_count the resolution: sqrt(box area / particles), particles.settled.count
+  momentum_final, _max        |p(t) - p(0)| / (M u), at the end and the largest over the run (M the total
+  momentum_y_final, _max      mass; _y: the y component alone). The box is periodic and no external force
+                              acts, so momentum changes only by the xi term, which by construction does not
+                              conserve it
 """
 from __future__ import annotations
 
@@ -23,7 +28,7 @@ import math
 
 import numpy as np
 
-from .snapshot import pad_rows
+from .snapshot import momentum_injected, pad_rows, resolution
 
 WINDOW = 1.0
 PLATEAU_HALF_WIDTH = 0.03
@@ -71,7 +76,7 @@ def run_measures(snap) -> dict:
         "shock_speed_upstream_frame": u + V,
         "alfven_speed": math.sqrt(b2 / (4 * math.pi * rho1)),
         "h_upstream": float(np.median(snap["h"][(np.abs(x) > 0.5 * WINDOW) & (np.abs(x) < WINDOW)])),
-        "inflow_speed": u, "t": snap.t,
+        "inflow_speed": u, "t": snap.t, **resolution(snap), **momentum_injected(snap, u),
     }
 
 

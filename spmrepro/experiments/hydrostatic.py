@@ -6,14 +6,18 @@ over 2L, so rho_c = rho_0 2L / integral of cosh^(-n)(x/a) (rho_0 = tanh(2)/2 giv
 
 Measures per run: the median |rho/rho_eq - 1| over particles with |x| < 1.5 (the bulk) and 1.5 < |x| < L
 (beside the walls), the median residual (with its sign) at the centre (|x| < 0.25) and in the tails
-(1 < |x| < 1.5): [I15] finds xi = 1 low at the centre and high in the tails, more so at beta = 0.01.
+(1 < |x| < 1.5): [I15] finds xi = 1 low at the centre and high in the tails, more so at beta = 0.01; the
+resolution (mean_spacing, sqrt(box area / particles), and settled_count); the momentum gained since t = 0 in
+units of M c (momentum_final, momentum_max, and the y component alone, momentum_y_final, momentum_y_max; see
+colliding_flows). Gravity and the walls act along x, so only p_y isolates the xi term's share here; the drag
+damps what it injects.
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import quad
 
-from .snapshot import pad_rows
+from .snapshot import momentum_injected, pad_rows, resolution
 
 BULK, CENTRE, TAIL = 1.5, 0.25, (1.0, 1.5)
 
@@ -48,7 +52,8 @@ def run_measures(snap) -> dict:
         "median_residual_centre": float(np.median(residual[ax < CENTRE])),
         "median_residual_tails": float(np.median(residual[tail])),
         "v_max": float(np.sqrt((snap["v"] ** 2).sum(axis=1)).max()),
-        "x_extent": float(ax.max()), "rho_c": p["rho_c"], "t": snap.t,
+        "x_extent": float(ax.max()), "rho_c": p["rho_c"], "t": snap.t, **resolution(snap),
+        **momentum_injected(snap, float(snap.setting("physics.eos.sound_speed"))),
     }
 
 

@@ -16,13 +16,16 @@ OPTIONAL = ("alpha",)  # written only by the runs whose physics has it
 
 class Snapshot(dict):
     """Final particle arrays of one run (B in Gaussian units) with `.t`, `.scene` (the scene the run stored:
-    the resolved one) and `.path`; `.digest`: the run's config digest as stored (None: computed from `.scene`)."""
+    the resolved one) and `.path`; `.digest`: the run's config digest as stored (None: computed from `.scene`);
+    `.history`: the run's per-step diagnostics by name (`t`, `momentum_x`, ...: spmrepro.sim.run's history_*
+    arrays; empty for a snapshot without them)."""
 
     t: float
     steps: int
     scene: dict
     path: str
     digest: str | None = None
+    history: dict = {}
 
     def setting(self, dotted: str, default=None):
         """The resolved scene's value at a dotted key path (`physics.xi`): the scene's own or the schema's
@@ -75,10 +78,36 @@ def load_snapshot(path) -> Snapshot:
             snap.scene = yaml.safe_load(str(data["scene"]))
             if "config_digest" in data.files:
                 snap.digest = str(data["config_digest"])
+            snap.history = {k[len("history_"):]: data[k] for k in data.files if k.startswith("history_")}
     except (KeyError, ValueError, OSError, zipfile.BadZipFile, yaml.YAMLError) as err:
         raise InputError(f"snapshot: {path} is not a spmrepro snapshot ({err})") from None
     snap.path = str(path)
     return snap
+
+
+def resolution(snap) -> dict:
+    """The run's resolution: `mean_spacing` sqrt(box area / particles) and `settled_count`, the scene's
+    particles.settled.count (None for other particle layouts)."""
+    lo, hi = snap.setting("box.lo"), snap.setting("box.hi")
+    area = (float(hi[0]) - float(lo[0])) * (float(hi[1]) - float(lo[1]))
+    count = snap.setting("particles.settled.count")
+    return {"mean_spacing": float(np.sqrt(area / snap["m"].size)),
+            "settled_count": None if count is None else [int(n) for n in count]}
+
+
+def momentum_injected(snap, speed: float) -> dict:
+    """The momentum the run gained since t = 0, |p(t) - p(0)| of the history's total momentum, in units of
+    M `speed` (M the total mass): at the end and its largest over the run, for p and for its y component alone.
+    NaN without a history."""
+    h = snap.history
+    if "momentum_x" not in h:
+        nan = float("nan")
+        return {"momentum_final": nan, "momentum_max": nan, "momentum_y_final": nan, "momentum_y_max": nan}
+    scale = float(snap["m"].sum()) * speed
+    dx, dy = (np.asarray(h[f"momentum_{c}"], float) - float(h[f"momentum_{c}"][0]) for c in "xy")
+    dp = np.hypot(dx, dy)
+    return {"momentum_final": float(dp[-1] / scale), "momentum_max": float(dp.max() / scale),
+            "momentum_y_final": float(abs(dy[-1]) / scale), "momentum_y_max": float(np.abs(dy).max() / scale)}
 
 
 def pad_rows(rows) -> np.ndarray:

@@ -171,7 +171,11 @@ def _label(key, value):
 
 def experiment_runs(experiment):
     """{run id: {sweep key: value}} for every combination of the experiment's sweep lists."""
-    sweep = config["simulate"][experiment].get("sweep", {})
+    return sweep_runs(config["simulate"][experiment].get("sweep", {}))
+
+
+def sweep_runs(sweep):
+    """{run id: {sweep key: value}} for every combination of the lists of `sweep` ({xi: [...], beta: [...]})."""
     runs = [{}]
     for key in SWEEP_KEYS:
         if key in sweep:
@@ -189,15 +193,24 @@ def _sets(experiment, values):
 
 
 def _overrides(experiment, values):
-    return " ".join(f"--set {key}={json.dumps(value)!r}" for key, value in sorted(_sets(experiment, values).items()))
+    return set_options(_sets(experiment, values))
+
+
+def set_options(sets):
+    """`--set key=value` options of the overrides `sets` ({scene key: value})."""
+    return " ".join(f"--set {key}={json.dumps(value)!r}" for key, value in sorted(sets.items()))
 
 
 @functools.cache
 def resolved_run_scene(experiment, run):
     """The run's scene as `spmrepro simulate` resolves it: the scene file, the overrides, the schema's defaults."""
+    return resolve_with(experiment, _sets(experiment, experiment_runs(experiment)[run]))
+
+
+def resolve_with(experiment, sets):
+    """The experiment's scene file with the overrides `sets` ({scene key: value}) applied, resolved by spmrepro."""
     from spmrepro.sim.scene import apply_overrides, read_scene_yaml, resolve_scene
 
-    sets = _sets(experiment, experiment_runs(experiment)[run])
     cfg = read_scene_yaml(config["simulate"][experiment]["scene"])
     return resolve_scene(apply_overrides(cfg, [f"{key}={json.dumps(value)}" for key, value in sorted(sets.items())]))
 

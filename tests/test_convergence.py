@@ -1,0 +1,96 @@
+"""The convergence study: the momentum diagnostic and the default-resolution rule on known inputs, and the
+quick config's `convergence` target end to end."""
+import csv
+import json
+import sys
+
+import numpy as np
+import pytest
+import yaml
+from test_pipeline import QUICK, QUICK_RESULTS, copy_workflow, run, snakemake, snapshot
+
+from spmrepro.checks.convergence import default_resolution
+from spmrepro.experiments.snapshot import Snapshot, momentum_injected
+
+
+def test_momentum_injected_is_measured_from_the_start_in_units_of_m_times_speed():
+    snap = Snapshot(m=np.full(4, 0.5))                     # M = 2
+    snap.history = {"momentum_x": np.array([1.0, 1.0, 1.6, 1.3]), "momentum_y": np.array([0.0, 0.8, 0.8, -0.4])}
+    got = momentum_injected(snap, 2.0)                     # scale M * 2 = 4
+    assert got["momentum_final"] == pytest.approx(0.5 / 4)  # (0.3, -0.4)
+    assert got["momentum_max"] == pytest.approx(1.0 / 4)    # (0.6, 0.8)
+    assert got["momentum_y_final"] == pytest.approx(0.4 / 4) and got["momentum_y_max"] == pytest.approx(0.8 / 4)
+
+
+def test_momentum_injected_without_a_history_is_nan():
+    assert all(np.isnan(v) for v in momentum_injected(Snapshot(m=np.ones(2)), 1.0).values())
+
+
+def _rows(values, tolerance=1.0):
+    """One experiment, measure 'a' of run 'r' at the mean spacings and values given; a reported measure too."""
+    return ([{"experiment": "e", "measure": "a", "run": "r", "mean_spacing": dx, "value": v, "tolerance": tolerance,
+              "in_rule": True} for dx, v in values.items()]
+            + [{"experiment": "e", "measure": "p", "run": "r", "mean_spacing": dx, "value": 1e3 * dx, "tolerance": None,
+                "in_rule": False} for dx in values])
+
+
+def test_default_is_the_coarsest_within_the_finest_tolerance():
+    rows = _rows({0.01: 5.0, 0.02: 5.5, 0.04: 5.9, 0.08: 7.0})
+    assert default_resolution(rows) == {"e": 0.04}
+    by = {(r["measure"], r["mean_spacing"]): r for r in rows}
+    assert by["a", 0.08]["within"] is False and by["a", 0.04]["within"] is True and by["a", 0.04]["default"]
+    assert by["p", 0.08]["within"] is None          # reported only: no part in the rule
+
+
+def test_a_coarse_resolution_agreeing_by_chance_is_not_the_default():
+    assert default_resolution(_rows({0.01: 5.0, 0.02: 5.5, 0.04: 7.0, 0.08: 5.2})) == {"e": 0.02}
+    assert default_resolution(_rows({0.01: 5.0, 0.02: 6.5, 0.04: 5.0})) == {"e": 0.01}
+
+
+def test_the_tolerance_is_the_finest_resolutions():
+    rows = _rows({0.01: 5.0, 0.02: 5.5})
+    rows[1]["tolerance"] = 0.1                      # the coarse row's own tolerance does not decide
+    assert default_resolution(rows) == {"e": 0.02}
+
+
+@pytest.fixture(scope="module")
+def convergence_run(tmp_path_factory):
+    workdir = copy_workflow(tmp_path_factory.mktemp("convergence"))
+    before = snapshot(workdir)
+    log = snakemake(workdir, *QUICK, "--", "convergence")
+    return workdir, log, before
+
+
+def test_quick_convergence_tables_every_resolution_and_states_the_default(convergence_run):
+    workdir, _, _ = convergence_run
+    results = workdir / QUICK_RESULTS
+    table = json.loads((results / "convergence.json").read_text())
+    with open(results / "convergence.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == len(table["rows"])
+    quick = yaml.safe_load((workdir / "config" / "quick.yaml").read_text())["convergence"]
+    for experiment, spec in quick.items():
+        mine = [r for r in table["rows"] if r["experiment"] == experiment]
+        assert sorted({tuple(r["settled_count"]) for r in mine}) == sorted(map(tuple, spec["counts"]))
+        assert {r["measure"] for r in mine} >= {"momentum"}
+        default = table["default"][experiment]
+        assert list(default["settled_count"]) in spec["counts"]
+        assert default["mean_spacing"] == pytest.approx(min(r["mean_spacing"] for r in mine if r["default"]))
+        # the stated default is the rule's, recomputed from the table's own numbers
+        assert default_resolution([dict(r) for r in mine]) == {experiment: default["mean_spacing"]}
+    assert (results / "figures" / "convergence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_quick_convergence_leaves_committed_files_and_reruns_nothing(convergence_run):
+    workdir, _, before = convergence_run
+    assert snapshot(workdir) == before
+    assert "Nothing to be done" in snakemake(workdir, "-n", *QUICK, "--", "convergence")
+
+
+def test_a_bad_count_is_one_line(tmp_path):
+    workdir = copy_workflow(tmp_path)
+    (workdir / "bad.yaml").write_text("convergence: {hydrostatic: {counts: [[100, 0], [200, 25]]}}\n")
+    proc = run(workdir, sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--configfile", "bad.yaml", "--", "convergence")
+    assert proc.returncode != 0
+    lines = [line for line in (proc.stdout + proc.stderr).splitlines() if line.startswith("spmrepro: error:")]
+    assert len(lines) == 1 and "convergence.hydrostatic.counts" in lines[0], proc.stdout + proc.stderr
