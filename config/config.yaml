@@ -79,12 +79,13 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
   hydrostatic:            # Fig 10: g_x = -2 tanh x, walls, drag, until max|v| < 1e-3
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
-    # Each run ends by the paper's rule, max|v| < 1e-3 (the scene's run.stop_when); run.t_end = 60 only caps it.
-    # The drag (per step) over-damps the relaxation: max|v| decays with e-folding times of 7 to 18 (an exponential
-    # fitted to each run's history_v_max over t > 8), so the rule is met near t ~ 23-28 (each run's summary.json
-    # says which end it reached).
+    # Each run ends by the paper's rule, max|v| < 1e-3 (the scene's run.stop_when); the scene's run.t_end = 100
+    # only caps it. The drag (per step) over-damps the relaxation: at this spacing max|v| decays with e-folding
+    # times of 7 to 18 (an exponential fitted to each run's history_v_max over t > 8), so the rule is met near
+    # t ~ 23-28; the drag's rate per unit time, 0.005/dt, grows as the spacing shrinks, and so does the
+    # relaxation time (each run's summary.json says which end it reached).
     # Mean spacing 0.04 (the scene file's 0.02, 5000 particles, costs ~8x: 4x the particles, 2x the steps)
-    set: {run.t_end: 60.0, particles.settled.count: [100, 12]}
+    set: {particles.settled.count: [100, 12]}
   blast_wave:             # Fig 11: adiabatic, t = 0.03, the paper's 512^2 (the scene file's lattice)
     scene: config/scenes/blast-wave.yaml
     sweep: {xi: [1.0, 0.5]}
