@@ -82,6 +82,7 @@ def hydrostatic_measures(scan) -> list[dict]:
 
 
 MEASURES = {"colliding_flows": colliding_flows_measures, "hydrostatic": hydrostatic_measures}
+PANEL_ORDER = ("plateau", "front", "upstream speed", "centre", "tails", "momentum")
 
 
 def level_measures(scan) -> list[dict]:
@@ -175,9 +176,13 @@ def plot(table: dict):
 
     from ..figures.style import figure, panel_letter
 
-    panels = sorted({(r["experiment"], r["measure"]) for r in table["rows"]}, key=lambda p: (EXPERIMENTS.index(p[0]), p[1]))
+    from matplotlib.ticker import NullFormatter
+
+    panels = sorted({(r["experiment"], r["measure"]) for r in table["rows"]},
+                    key=lambda p: (EXPERIMENTS.index(p[0]), PANEL_ORDER.index(p[1])))
     ncols = 3
     fig, axes = figure(math.ceil(len(panels) / ncols), ncols)
+    fig.subplots_adjust(hspace=0.45, wspace=0.35)
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
     for n, ((experiment, measure), ax) in enumerate(zip(panels, axes.flat)):
@@ -190,8 +195,11 @@ def plot(table: dict):
             tol = pts[0]["finest_tolerance"]
             if tol is not None:
                 ax.axhspan(y[0] - tol, y[0] + tol, color=line.get_color(), alpha=0.15, lw=0)
-        ax.axvline(table["default"][experiment]["mean_spacing"], color="0.4", ls="--", lw=0.8)
+        ax.axvline(table["default"][experiment]["mean_spacing"], color="0.4", ls="--", lw=0.8, label="default")
         ax.set_xscale("log")
+        spacings = sorted({r["mean_spacing"] for r in mine})
+        ax.set_xticks(spacings, [f"{dx:.2g}" for dx in spacings])
+        ax.xaxis.set_minor_formatter(NullFormatter())
         if measure == "momentum":
             ax.set_yscale("log")
         ax.set_xlabel("mean particle spacing")
