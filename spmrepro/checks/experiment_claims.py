@@ -12,7 +12,9 @@ Measured noise where it is cheap: the plateau mean's standard error (particle sc
 the two sides' shock fronts (two samples of the settled particles); the hydrostatic residual's scatter from
 particle to particle; the blast's disorder measures' sampling error (a quarter of the particles is
 independent under the mirror symmetry). Where no noise is measured, the row's basis names the runs that
-would measure it.
+would measure it. The momentum the xi term injects (it does not conserve momentum) is a finding row per
+experiment, collide-xi-momentum and hydro-xi-momentum; the same measures at several resolutions are
+spmrepro.checks.convergence's.
 """
 from __future__ import annotations
 
@@ -176,7 +178,7 @@ FRONT_BASIS = ("4 h: the front of a shock with no waves ahead of it. The slab at
                   "16 raises an upstream particle's density by 5 % while 1/300 of its kernel's weight lies on the slab, "
                   "out to 1.9 h from it for W_tG; plus one upstream particle spacing (0.83 h, the front's granularity) "
                   "and about one h of shock width. Noise: the two sides' fronts, two samples of the settled particles; "
-                  "not yet measured: the change with resolution")
+                  "the change with resolution: `snakemake --cores 2 convergence` (results/convergence.csv)")
 
 
 def colliding_flows_claims(scan):
