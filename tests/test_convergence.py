@@ -7,10 +7,11 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from test_pipeline import QUICK, QUICK_RESULTS, copy_workflow, run, snakemake, snapshot
+from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, run, snakemake, snapshot
 
 from spmrepro.checks.convergence import default_resolution
-from spmrepro.experiments.snapshot import Snapshot, momentum_injected
+from spmrepro.experiments.snapshot import Snapshot, measures_array, momentum_injected
+from spmrepro.linear.scans import save_scan
 
 
 def test_momentum_injected_is_measured_from_the_start_in_units_of_m_times_speed():
@@ -94,3 +95,30 @@ def test_a_bad_count_is_one_line(tmp_path):
     assert proc.returncode != 0
     lines = [line for line in (proc.stdout + proc.stderr).splitlines() if line.startswith("spmrepro: error:")]
     assert len(lines) == 1 and "convergence.hydrostatic.counts" in lines[0], proc.stdout + proc.stderr
+
+
+def _hydrostatic_file(path, count, centre):
+    """A hydrostatic data file of one run at particles.settled.count `count` (box 4 x 0.5)."""
+    run_ = {"xi": 1.0, "beta": 0.1, "particles": count[0] * count[1], "settled_count": list(count),
+            "mean_spacing": (2.0 / (count[0] * count[1])) ** 0.5, "median_residual_centre": centre,
+            "median_residual_tails": -centre, "momentum_max": 1e-4}
+    save_scan(path, "hydrostatic", {"kind": "hydrostatic"},
+              {"residual": np.array([[-0.5, 0.5]]), "measures": measures_array({"runs": [run_]})})
+    return str(path)
+
+
+def test_table_from_data_files_and_bad_inputs_are_one_line(tmp_path):
+    coarse = _hydrostatic_file(tmp_path / "coarse.npz", (50, 6), -0.050)
+    fine = _hydrostatic_file(tmp_path / "fine.npz", (100, 12), -0.045)
+    out = tmp_path / "t.json"
+    proc = run(tmp_path, SPMREPRO, "pipeline", "convergence", "table", coarse, fine, "-o", str(out))
+    assert proc.returncode == 0, proc.stderr
+    table = json.loads(out.read_text())
+    assert table["default"]["hydrostatic"]["settled_count"] == [50, 6]     # 0.5 % apart, one line width is 1 %
+    for args, words in (([fine, fine, "-o", str(tmp_path / "d.json")], "two hydrostatic data files"),
+                        ([fine, "-o", str(tmp_path / "t.txt")], "--output"),
+                        ([str(tmp_path / "none.npz"), "-o", str(tmp_path / "n.json")], "file not found")):
+        proc = run(tmp_path, SPMREPRO, "pipeline", "convergence", "table", *args)
+        assert proc.returncode == 2 and proc.stderr.startswith("spmrepro: error:") and words in proc.stderr
+        assert len(proc.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "d.json").exists() and not (tmp_path / "n.json").exists()

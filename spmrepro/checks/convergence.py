@@ -131,7 +131,14 @@ def default_resolution(rows: list[dict]) -> dict:
 
 
 def convergence_table(scans) -> dict:
-    rows = [m for scan in scans for m in level_measures(scan)]
+    rows, seen = [], set()
+    for scan in scans:
+        level = level_measures(scan)
+        key = (scan.name, level[0]["mean_spacing"])
+        if key in seen:
+            raise InputError(f"data: two {scan.name} data files at mean spacing {key[1]:g}; give each resolution once")
+        seen.add(key)
+        rows += level
     chosen = default_resolution(rows)
     defaults = {}
     for experiment, spacing in chosen.items():
