@@ -57,6 +57,32 @@ def _level_settled(wildcards):
     return results_path(f"convergence/{wildcards.experiment}/{wildcards.level}/settled-{kernel}.npz")
 
 
+def _particle_ratio(wildcards):
+    """The resolution's particle count over that of the experiment's runs under `simulate` (the measured ones)."""
+    nx, ny = convergence_levels(wildcards.experiment)[wildcards.level]
+    mx, my = resolved_run_scene(wildcards.experiment, next(iter(experiment_runs(wildcards.experiment))))["particles"]["settled"]["count"]
+    return nx * ny / (mx * my)
+
+
+# A run's cost from the cost table's measurement of the same run at the default resolution (simulate.smk),
+# scaled: particles x steps grows as (particle ratio)^(3/2); a hydrostatic run ends when it has relaxed,
+# which takes a time growing as 1/spacing (the drag acts per step), one more factor (ratio)^(1/2).
+COST_EXPONENT = {"hydrostatic": 2.0}
+
+
+def convergence_mem_mb(wildcards):
+    cost = _cost("simulate", wildcards.experiment, f"{wildcards.experiment}.{wildcards.run}")
+    return int(1.5 * cost[1] * max(_particle_ratio(wildcards), 1.0) + 100) if cost else 1000
+
+
+def convergence_runtime(wildcards):
+    cost = _cost("simulate", wildcards.experiment, f"{wildcards.experiment}.{wildcards.run}")
+    if not cost:
+        return 60
+    scale = _particle_ratio(wildcards) ** COST_EXPONENT.get(wildcards.experiment, 1.5)
+    return int((2 * cost[0] * scale + COLD_COMPILE_S) / 60) + 1
+
+
 def convergence_data():
     return [results_path(f"convergence/{e}/{level}.npz") for e in CONVERGENCE for level in convergence_levels(e)]
 
@@ -99,6 +125,9 @@ rule convergence_simulate:
         options=lambda w: set_options(_level_sets(w.experiment, w.level, convergence_runs(w.experiment)[w.run])),
         outdir=lambda wildcards, output: str(Path(output.snapshot).parent),
     threads: experiment_threads
+    resources:
+        mem_mb=convergence_mem_mb,
+        runtime=convergence_runtime,
     log:
         results_path("logs/convergence_simulate/{experiment}/{level}/{run}.log"),
     benchmark:
