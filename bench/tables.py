@@ -112,7 +112,7 @@ def riemann_iteration_table(d) -> list[str]:
     return [f"**The Riemann iteration's share of the pair loop**, {d['run']} ({d['threads']} threads, median of "
             f"{d['repeats']}): {d['iterating_pairs']:.3g} of {d['pairs']:.3g} pairs "
             f"({100 * d['iterating_share']:.0f} %) iterate, with {d['updates_per_iterating_pair']:.2f} updates each "
-            "on average; the pair loop takes {ms['real']:.0f} ms, and "
+            f"on average; the pair loop takes {ms['real']:.0f} ms, and "
             f"{ms['no_iteration']:.0f} ms in a variant that skips the iteration: the iteration is "
             f"**{100 * d['iteration_share_of_pair_loop']:.0f} %** of the loop. Regenerate: "
             "`python bench/riemann_iteration.py results/sim/blast_wave/xi1` → "
@@ -151,10 +151,12 @@ def pipeline_table(d) -> list[str]:
     walls = [r["wall_s"] for r in d["runs"]]
     wall = statistics.median(walls)
     cold = " and empty numba and pair-loop caches" if run.get("cold_caches") else ""
+    load = (f"; load average {run['load_average_before'][0]:.1f} before, {run['load_average_after'][0]:.1f} after"
+            if run.get("load_average_after") else "")
+    note = f" {run['note']}." if run.get("note") else ""
     out = [f"**Full rebuild** ({d['config']}): `snakemake --cores 2 all` in a fresh copy with an empty `results/`{cold}, "
-           f"{d['cpus']} cores: **{wall / 60:.0f} min** ({wall:.0f} s; load average {run['load_average_before'][0]:.1f} "
-           f"before, {run['load_average_after'][0]:.1f} after). Regenerate: `python bench/pipeline.py --cold` → "
-           "`bench/results/pipeline.json`.", ""]
+           f"{d['cpus']} cores: **{wall / 60:.0f} min** ({wall:.0f} s{load}).{note} Regenerate: "
+           "`python bench/pipeline.py --cold` → `bench/results/pipeline.json`.", ""]
     out += _table(["figure", "PNG written after (min)", "wall time of the jobs it needs (min)"], rows)
     out += ["", "Per rule:", ""]
     out += _table(["rule", "jobs", "wall seconds (sum)", "largest peak memory (MB)"],
