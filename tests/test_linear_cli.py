@@ -140,3 +140,51 @@ def test_variable_h_point_is_the_solvers():
     assert out["modes"]["slow"]["omega2"] != json.loads(run(POINT + ["--json"]).output)["modes"]["slow"]["omega2"]
     table = run(POINT + ["--h-mode", "variable"]).output.splitlines()[0]
     assert table.endswith("[standard, norm=sph, variable h, xi_form=symmetric]")
+
+
+def test_point_on_other_lattices():
+    """--lattice, --kz and --field take the general solver; its JSON adds lattice, field (normalised), kz in
+    3D and the alfven mode; the numbers are spmrepro.linear.lattice_dispersion's."""
+    from spmrepro.linear import lattice_dispersion
+
+    hexagonal = json.loads(run(POINT + ["--lattice", "hexagonal", "--json"]).output)
+    assert hexagonal["lattice"] == "hexagonal" and hexagonal["field"] == [1.0, 0.0] and "kz" not in hexagonal
+    assert set(hexagonal["modes"]) == {"fast", "slow"}
+    args = ["linear", "point", "--kernel", "cubic", "--h-over-dx", "1.2", "--beta", "0.1", "--xi", "0.5",
+            "--kx", "0.4", "--ky", "0.1", "--kz", "0.2", "--lattice", "fcc", "--field", "1,1,1", "--json"]
+    out = json.loads(run(args).output)
+    assert set(out["modes"]) == {"fast", "alfven", "slow"} and out["kz"] == 0.2
+    assert out["field"] == pytest.approx([3 ** -0.5] * 3)
+    res = lattice_dispersion("fcc", "cubic", 1.2, 0.1, 0.5, [0.4, 0.1, 0.2], field=(1, 1, 1))
+    for name in ("fast", "alfven", "slow"):
+        assert out["modes"][name]["omega2"] == float(res.modes[name].omega2)
+    square = json.loads(run(POINT + ["--lattice", "square", "--field", "1,0", "--json"]).output)
+    plain = json.loads(run(POINT + ["--json"]).output)
+    for name in ("fast", "slow"):
+        assert square["modes"][name]["omega2"] == pytest.approx(plain["modes"][name]["omega2"], rel=1e-13)
+
+
+def test_points_take_lattice_keys(tmp_path):
+    requests = [
+        {"kernel": "quintic", "h_over_dx": 1.2, "beta": 0.1, "xi": 0.5, "kx": 0.4, "ky": 0.0, "lattice": "bcc",
+         "kz": 0.3, "field": [0, 0, 1]},
+        {"kernel": "quintic", "h_over_dx": 1.2, "beta": 0.1, "xi": 0.5, "kx": 0.4, "ky": 0.0},
+        {"kernel": "quintic", "h_over_dx": 1.2, "beta": 0.1, "xi": 0.5, "kx": 0.4, "ky": 0.0, "lattice": "bcc"},
+    ]
+    path = tmp_path / "in.json"
+    path.write_text(json.dumps(requests))
+    out = json.loads(run(["linear", "points", str(path), "--json"]).output)
+    assert [r.get("lattice") for r in out] == ["bcc", None, "bcc"]
+    assert out[0]["field"] == [0.0, 0.0, 1.0] and out[2]["kz"] == 0.0 and "alfven" in out[2]["modes"]
+
+
+@pytest.mark.parametrize("extra,message", [
+    (["--lattice", "hexagonal", "--kz", "0.1"], "spmrepro: error: kz: the hexagonal lattice is two-dimensional"),
+    (["--lattice", "bcc", "--field", "1,0"], "spmrepro: error: field: need a non-zero direction of 3"),
+    (["--field", "a,b"], "spmrepro: error: field: expected comma-separated numbers"),
+    (["--lattice", "sc", "--field", "0,0,0"], "spmrepro: error: field: need a non-zero direction"),
+])
+def test_bad_lattice_options_give_one_line(extra, message):
+    result = CliRunner().invoke(cli, POINT + extra)
+    assert result.exit_code == 2 and result.stdout == ""
+    assert result.stderr.startswith(message) and result.stderr.count("\n") == 1

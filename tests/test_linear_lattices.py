@@ -197,3 +197,228 @@ def _general_minus_printed_field_term(s, b):
     general = (b @ b) * np.outer(s, s) - bs * (np.outer(s, b) + np.outer(b, s)) + bs ** 2 * np.eye(3)
     printed = (b @ b * np.eye(3) - np.outer(b, b)) * (s @ s)
     return general - printed
+
+
+# ---------------------------------------------------------------------------------------------------------
+# The square lattice by both routes.
+
+@pytest.mark.parametrize("kernel", ["gaussian", "truncated-gaussian", "cubic", "quintic", "wendland-c2"])
+@pytest.mark.parametrize("formulation", ["standard", "morris"])
+@pytest.mark.parametrize("h_mode,xi_form", [("constant", "symmetric"), ("variable", "symmetric"), ("variable", "paper")])
+def test_square_lattice_by_both_routes(kernel, formulation, h_mode, xi_form):
+    """The general sums over lattice vectors reproduce the square lattice's factorised sums: A to 1e-14 of
+    max|A| (measured: 1e-15), both branches' omega^2 to 1e-13 of the fast one, the same compressible flags;
+    norm 'cell' is the square's 'dx2'."""
+    rng = np.random.default_rng(3)
+    kx, ky = rng.uniform(-1, 1, 40), rng.uniform(-1, 1, 40)
+    k = np.stack([kx, ky], -1)
+    for norm, square_norm in (("sph", "sph"), ("cell", "dx2")):
+        sq = dispersion(kernel, 1.2, 0.1, 0.5, kx, ky, formulation=formulation, norm=square_norm,
+                        h_mode=h_mode, xi_form=xi_form)
+        gen = lattice_dispersion("square", kernel, 1.2, 0.1, 0.5, k, formulation=formulation, norm=norm,
+                                 h_mode=h_mode, xi_form=xi_form)
+        grad_h = grad_h_sums(kernel, 1.2, kx, ky, norm=square_norm) if h_mode == "variable" else None
+        a = stress_matrix(lattice_sums(kernel, 1.2, kx, ky, norm=square_norm), 0.1, 0.5, formulation,
+                          grad_h=grad_h, xi_form=xi_form)
+        assert np.abs(gen.A - a).max() < 1e-14 * np.abs(a).max()
+        for name in ("fast", "slow"):
+            ours, theirs = getattr(gen, name), getattr(sq, name)
+            assert np.abs(ours.omega2 - theirs.omega2).max() < 1e-13 * np.abs(sq.fast.omega2).max()
+            assert np.array_equal(ours.compressible, theirs.compressible)
+            assert np.array_equal(ours.stable, theirs.stable)
+            assert np.allclose(ours.exact_phase_velocity, theirs.exact_phase_velocity, rtol=1e-14, atol=0)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# The continuum.
+
+def _smallest_reciprocal(lattice):
+    return min(np.linalg.norm(g) for g in lattice._reciprocal_shell())
+
+
+@pytest.mark.parametrize("name", list(LATTICES))
+def test_gaussian_sums_are_the_continuum_integrals(name):
+    """Eqs 27, 29 on every lattice: for the Gaussian, psi -> -ik What, Psi -> k k What, What = exp(-(kh)^2/4)
+    (k in physical units). By Poisson's summation formula the lattice sum differs from the integral by the
+    transform at k - G for the reciprocal vectors G, exp(-(pi (|G| - |k|) h)^2/4) each: at h = 2 dx and
+    |k| <= 0.3 pi/dx, below 4e-13 for the shortest |G| (2 pi/dx, square and sc); tolerance 1e-11."""
+    lattice = LATTICES[name]
+    rng = np.random.default_rng(11)
+    directions = rng.normal(size=(12, lattice.dim))
+    k = 0.3 * rng.uniform(0.05, 1, (12, 1)) * directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    h = 2.0
+    sums, _ = bravais_sums(lattice, "gaussian", h, k)
+    kp = math.pi * k
+    w_hat = np.exp(-(h * h) * np.sum(kp * kp, axis=1) / 4)
+    assert _smallest_reciprocal(lattice) >= 2.0 - 1e-12
+    assert np.abs(sums.psi - (-1j * kp * w_hat[:, None])).max() < 1e-11
+    assert np.abs(sums.Psi - kp[:, :, None] * kp[:, None, :] * w_hat[:, None, None]).max() < 1e-11
+
+
+def _ideal_mhd_speeds(beta, cos_theta):
+    """Fast, slow and Alfven speeds of isothermal ideal MHD (c = 1) at cos(angle to B0)."""
+    ca2 = 2.0 / beta
+    root = np.sqrt((1 + ca2) ** 2 - 4 * ca2 * cos_theta ** 2)
+    return np.sqrt(0.5 * (1 + ca2 + root)), np.sqrt(0.5 * (1 + ca2 - root)), np.sqrt(ca2) * np.abs(cos_theta)
+
+
+@pytest.mark.parametrize("name", list(LATTICES))
+@pytest.mark.parametrize("h_mode", ["constant", "variable"])
+@pytest.mark.parametrize("formulation", ["standard", "morris"])
+def test_long_wavelength_limit_is_ideal_mhd(name, h_mode, formulation):
+    """At |k| = 1e-5 pi/dx the Gaussian at h = 2 dx gives the fast, slow (and in 3D Alfven) speeds of ideal
+    MHD at angle theta to B0, for fields along and off the axes, xi = 0, 1/2, 1, beta = 0.01, 0.1, 1.
+
+    Tolerance: the Gaussian's long-wave error. A departs from the ideal k^2 [...] by terms of relative size
+    (kh)^2 with coefficients up to |T0| + P0 + c_a^2 <= 1 + 2 c_a^2 (Psi - s s = k k What (1 - What),
+    What^2 = 1 - (kh)^2/2, and the variable h's h d_h What = -(kh)^2 What/2), so |delta v|/v <=
+    (1 + 2 c_a^2)(kh)^2/v^2 with a factor 2 for the eigenvectors' conditioning; angles with cos^2 theta < 0.05
+    are left out (there the slow speed, and the error's denominator, vanish)."""
+    lattice = LATTICES[name]
+    fields = FIELDS_2D if lattice.dim == 2 else FIELDS_3D
+    rng = np.random.default_rng(5)
+    k_abs, h = 1e-5, 2.0
+    worst = 0.0
+    for field in fields:
+        directions = rng.normal(size=(20, lattice.dim))
+        k = k_abs * directions / np.linalg.norm(directions, axis=1, keepdims=True)
+        for beta in (0.01, 0.1, 1.0):
+            for xi in (0.0, 0.5, 1.0):
+                res = lattice_dispersion(lattice, "gaussian", h, beta, xi, k, field=field, formulation=formulation,
+                                         h_mode=h_mode)
+                keep = res.cos_theta ** 2 >= 0.05
+                fast, slow, alfven = _ideal_mhd_speeds(beta, res.cos_theta)
+                tol = 2 * (1 + 4 / beta) * (math.pi * k_abs * h) ** 2
+                for mode, exact in ((res.fast, fast), (res.slow, slow), (res.alfven, alfven)):
+                    if mode is None:
+                        continue
+                    rel = np.abs(mode.phase_velocity / exact - 1)[keep]
+                    assert np.all(rel <= tol / exact[keep] ** 2), (field, beta, xi)
+                    assert np.allclose(mode.exact_phase_velocity, exact, rtol=1e-9, atol=0)  # `exact`: its root cancels
+                    worst = max(worst, float(rel.max()))
+    print(f"{name} {h_mode} {formulation}: max |v/v_MHD - 1| = {worst:.1e}")
+
+
+# ---------------------------------------------------------------------------------------------------------
+# 3D: the field along a lattice axis and off it.
+
+ZONE_FACE_ALONG_X = [("sc", "X"), ("bcc", "H"), ("fcc", "X")]
+
+
+@pytest.mark.parametrize("name,point", ZONE_FACE_ALONG_X)
+@pytest.mark.parametrize("kernel", ["truncated-gaussian", "cubic", "quintic"])
+def test_field_along_axis_zone_point_is_eq25(name, point, kernel):
+    """B0 along the cube axis x and k at the zone point on that axis (sc X, bcc H, fcc X, where 2k is a
+    reciprocal vector): every sine sum vanishes, A = 2 T0 Psi, Psi is diagonal (the cube's mirrors), and the
+    compressible branch is eq 25, omega^2 = 2 P0 (1 - (1 - 2 xi)/beta) Psi^xx: stable just above
+    xi_min = (1 - beta)/2 and unstable just below (eq 26), as on the square lattice."""
+    lattice = LATTICES[name]
+    k = lattice.points[point]
+    sums, _ = bravais_sums(lattice, kernel, 1.2, k)
+    assert np.abs(sums.psi).max() < 1e-13
+    assert np.abs(sums.Psi - np.diag(np.diag(sums.Psi))).max() < 1e-13
+    for beta in (0.1, 0.01):
+        threshold = float(xi_min(beta))
+        for xi, stable in ((threshold + 1e-3, True), (threshold - 1e-3, False)):
+            res = lattice_dispersion(lattice, kernel, 1.2, beta, xi, k)
+            mode = next(m for m in res.modes.values() if m.compressible)
+            expected = 2.0 * (1.0 - (1.0 - 2.0 * xi) / beta) * sums.Psi[0, 0].real
+            assert mode.omega2 == pytest.approx(expected, rel=1e-12, abs=1e-13)
+            assert bool(mode.stable) is stable
+
+
+@pytest.mark.parametrize("name", ["sc", "bcc", "fcc"])
+def test_field_along_axis_decouples_the_alfven_wave(name):
+    """B0 along x and k in the (x, y) plane: z -> -z maps the lattice and the field to themselves, so the
+    z polarisation decouples (A^xz = A^yz = 0); the Alfven-like branch is it, with omega^2 = -A^zz, and the
+    in-plane branches are the 2 x 2 block's."""
+    lattice = LATTICES[name]
+    rng = np.random.default_rng(2)
+    k = np.concatenate([rng.uniform(-1, 1, (30, 2)), np.zeros((30, 1))], axis=1)
+    res = lattice_dispersion(lattice, "quintic", 1.2, 0.1, 0.5, k)
+    scale = np.abs(res.A).max()
+    assert np.abs(res.A[:, :2, 2]).max() < 1e-14 * scale and np.abs(res.A[:, 2, :2]).max() < 1e-14 * scale
+    assert np.allclose(res.alfven.omega2, -res.A[:, 2, 2], rtol=1e-12, atol=1e-14 * scale)
+    assert np.allclose(np.abs(res.alfven.eigenvector[:, 2]), 1.0, rtol=0, atol=1e-12)
+    plane = np.linalg.eigvals(-res.A[:, :2, :2]).real
+    assert np.allclose(np.sort(plane, axis=1)[:, ::-1], np.stack([res.fast.omega2, res.slow.omega2], 1),
+                       rtol=1e-12, atol=1e-13 * scale)
+
+
+@pytest.mark.parametrize("name", ["sc", "bcc", "fcc"])
+def test_field_off_axis_follows_the_cube_symmetry(name):
+    """B0 along (1, 1, 1) and off every symmetry axis: a permutation of the cube axes maps each lattice to
+    itself, so rotating k and B0 together leaves every omega^2 unchanged, while rotating k alone does not
+    (the field direction matters: the branches couple, A has no zero entry)."""
+    lattice = LATTICES[name]
+    rng = np.random.default_rng(4)
+    k = rng.uniform(-1, 1, (30, 3))
+    perm = [1, 2, 0]
+    for field in ((1.0, 1.0, 1.0), (0.3, -0.5, 0.81)):
+        field = np.array(field)
+        res = lattice_dispersion(lattice, "cubic", 1.2, 0.1, 0.5, k, field=field)
+        turned = lattice_dispersion(lattice, "cubic", 1.2, 0.1, 0.5, k[:, perm], field=field[perm])
+        assert np.allclose(res.omega2, turned.omega2, rtol=1e-12, atol=1e-13 * np.abs(res.omega2).max())
+        assert np.min(np.abs(res.A)) > 0
+    generic = lattice_dispersion(lattice, "cubic", 1.2, 0.1, 0.5, k, field=(0.3, -0.5, 0.81))
+    k_only = lattice_dispersion(lattice, "cubic", 1.2, 0.1, 0.5, k[:, perm], field=(0.3, -0.5, 0.81))
+    assert np.abs(generic.omega2 - k_only.omega2).max() > 1e-3 * np.abs(generic.omega2).max()
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Lattice structures and input.
+
+NEAREST = {"square": 1.0, "hexagonal": (2 / math.sqrt(3)) ** 0.5, "sc": 1.0,
+           "bcc": 2 ** (1 / 3) * math.sqrt(3) / 2, "fcc": 4 ** (1 / 3) / math.sqrt(2)}
+COORDINATION = {"square": 4, "hexagonal": 6, "sc": 6, "bcc": 8, "fcc": 12}
+
+
+@pytest.mark.parametrize("name", list(LATTICES))
+def test_lattice_conventions(name):
+    """One particle per cell of volume dx^d; a_i . b_j = 2 delta_ij (b in units pi/dx); the nearest
+    neighbours at the distance and in the number the lattice type has; every named point in the closed first
+    zone, Gamma inside and the others on its boundary; reduce_to_first_zone moves by reciprocal vectors only;
+    the sums are periodic in k with the reciprocal lattice."""
+    lattice = LATTICES[name]
+    assert lattice.cell_volume == pytest.approx(1.0, rel=1e-14)
+    assert np.allclose(lattice.primitive @ lattice.reciprocal.T, 2 * np.eye(lattice.dim), atol=1e-14)
+    _, r = lattice.vectors(1.5 * NEAREST[name])
+    dist = np.linalg.norm(r, axis=1)
+    assert dist.min() == pytest.approx(NEAREST[name], rel=1e-12)
+    assert 2 * np.sum(np.isclose(dist, NEAREST[name], rtol=1e-12)) == COORDINATION[name]
+    for point, k in lattice.points.items():
+        assert lattice.in_first_zone(k)
+        assert bool(lattice.in_first_zone(1.001 * k)) == (point == "Gamma")
+    rng = np.random.default_rng(9)
+    k = rng.uniform(-3, 3, (50, lattice.dim))
+    reduced = lattice.reduce_to_first_zone(k)
+    assert lattice.in_first_zone(reduced).all()
+    coeff = (k - reduced) @ lattice.primitive.T / 2
+    assert np.allclose(coeff, np.round(coeff), atol=1e-9)
+    a, b = (lattice_dispersion(lattice, "quintic", 1.2, 0.1, 0.5, kk).A for kk in (k, reduced))
+    assert np.allclose(a, b, rtol=0, atol=1e-11 * np.abs(a).max())
+
+
+def test_custom_primitive_vectors_are_rescaled():
+    """make_lattice takes primitive vectors in any unit and rescales them to cell volume 1: a square lattice
+    given with spacing 3 is the square lattice."""
+    big = make_lattice("square3", [[3, 0], [0, 3]], {"X": [1, 0]})
+    assert np.allclose(big.primitive, np.eye(2)) and np.allclose(big.points["X"], [3, 0])
+    k = np.array([[0.3, 0.1]])
+    assert np.allclose(lattice_dispersion(big, "cubic", 1.2, 0.1, 0.5, k).A,
+                       lattice_dispersion("square", "cubic", 1.2, 0.1, 0.5, k).A, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("kwargs,key", [
+    ({"lattice": "triangular"}, "lattice:"), ({"k": [0.1, 0.2]}, "k:"), ({"k": [0.1, np.nan, 0.0]}, "k:"),
+    ({"field": (0, 0, 0)}, "field:"), ({"field": (1, 0)}, "field:"), ({"norm": "dx2"}, "norm:"),
+    ({"kernel": "spline"}, "kernel:"), ({"xi": 1.5}, "xi:"), ({"h_mode": "adaptive"}, "h_mode:"),
+])
+def test_bad_input_names_the_key(kwargs, key):
+    args = dict(lattice="bcc", kernel="cubic", h_over_dx=1.2, beta=0.1, xi=0.5, k=[0.1, 0.2, 0.0])
+    args.update(kwargs)
+    with pytest.raises(InputError, match=f"^{key}"):
+        lattice_dispersion(args.pop("lattice"), args.pop("kernel"), args.pop("h_over_dx"), args.pop("beta"),
+                           args.pop("xi"), args.pop("k"), **args)
+    with pytest.raises(InputError, match="^primitive:"):
+        make_lattice("flat", [[1, 0], [2, 0]])

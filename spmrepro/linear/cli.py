@@ -1,7 +1,11 @@
 """`spmrepro linear`: the dispersion solver at single wavevectors, for people and for other tools.
 
 `linear point ... --json` prints one JSON object, `linear points REQUESTS.json --json` a JSON list in the
-order of the requests. kx, ky are in units of pi/Delta x; units rho0 = 1, c = 1, B0 along x (physics §1).
+order of the requests. kx, ky (kz) are in units of pi/Delta x; units rho0 = 1, c = 1, B0 along x (physics §1).
+On the square lattice with B0 along x (no `lattice`, `field` or `kz`) the square lattice's factorised solver
+answers (`spmrepro.linear.dispersion`); with another lattice or field the general one
+(`spmrepro.linear.general`), whose results also carry `lattice`, `kz` (3D) and `field`, and in 3D an
+`alfven` mode.
 """
 from __future__ import annotations
 
@@ -14,12 +18,15 @@ import click
 import numpy as np
 
 from ..errors import InputError
+from .bravais import LATTICES
 from .dispersion import FORMULATIONS, H_MODES, XI_FORMS, dispersion, validate_parameters
-from .lattice import NORMS
+from .general import field_direction, lattice_dispersion, validate_lattice_parameters
 
+NORM_CHOICES = ("sph", "dx2", "cell")  # dx2 and cell: m0/rho0 = dx^d, the volume per particle
 REQUIRED_KEYS = ("kernel", "h_over_dx", "beta", "xi", "kx", "ky")
 OPTIONAL_KEYS = {"formulation": "standard", "norm": "sph", "h_mode": "constant", "xi_form": "symmetric"}
-GROUP_KEYS = ("kernel", "h_over_dx", "beta", "xi", *OPTIONAL_KEYS)
+LATTICE_KEYS = {"lattice": "square", "kz": None, "field": None}
+GROUP_KEYS = ("kernel", "h_over_dx", "beta", "xi", *OPTIONAL_KEYS, "lattice", "field")
 
 
 def _finite_or_none(value):
@@ -38,6 +45,23 @@ def _mode_record(mode, i):
     }
 
 
+def _parse_field(value, where):
+    """A field direction from a list of numbers or a string "x,y[,z]"; InputError naming `field` otherwise."""
+    if isinstance(value, str):
+        try:
+            value = [float(part) for part in value.split(",")]
+        except ValueError:
+            raise InputError(f"{where}field: expected comma-separated numbers such as 1,0,0, got {value!r}") from None
+    if not isinstance(value, (list, tuple)) or any(isinstance(v, bool) or not isinstance(v, (int, float))
+                                                    for v in value):
+        raise InputError(f"{where}field: expected a list of numbers, got {value!r}")
+    return tuple(float(v) for v in value)
+
+
+def _is_general(req):
+    return req["lattice"] != "square" or req["field"] is not None or req["kz"] is not None
+
+
 def _checked_request(raw, where):
     """A request dict with defaults filled in, or an InputError naming `where` and the bad key."""
     if not isinstance(raw, dict):
@@ -45,64 +69,105 @@ def _checked_request(raw, where):
     missing = [key for key in REQUIRED_KEYS if key not in raw]
     if missing:
         raise InputError(f"{where}: missing key {missing[0]!r}")
-    unknown = sorted(set(raw) - set(REQUIRED_KEYS) - set(OPTIONAL_KEYS))
+    unknown = sorted(set(raw) - set(REQUIRED_KEYS) - set(OPTIONAL_KEYS) - set(LATTICE_KEYS))
     if unknown:
         raise InputError(f"{where}: unknown key {unknown[0]!r}")
-    req = {**OPTIONAL_KEYS, **raw}
-    for key in ("h_over_dx", "beta", "xi", "kx", "ky"):
+    req = {**OPTIONAL_KEYS, **LATTICE_KEYS, **{key: value for key, value in raw.items() if value is not None}}
+    numbers = ["h_over_dx", "beta", "xi", "kx", "ky"] + (["kz"] if req["kz"] is not None else [])
+    for key in numbers:
         if isinstance(req[key], bool) or not isinstance(req[key], (int, float)):
             raise InputError(f"{where}: {key} must be a number, got {req[key]!r}")
     prefix = "" if where == "options" else f"{where}: "
+    if req["lattice"] not in LATTICES:
+        raise InputError(f"{prefix}lattice: unknown lattice {req['lattice']!r} (choose from {', '.join(LATTICES)})")
+    if req["norm"] not in NORM_CHOICES:
+        raise InputError(f"{prefix}norm: unknown normalisation {req['norm']!r} (choose from {', '.join(NORM_CHOICES)})")
+    if req["field"] is not None:
+        req["field"] = _parse_field(req["field"], prefix)
+    lattice = LATTICES[req["lattice"]]
     try:
-        validate_parameters(req["kernel"], req["h_over_dx"], req["beta"], req["xi"], req["kx"], req["ky"],
-                            req["formulation"], req["norm"], req["h_mode"], req["xi_form"])
+        if _is_general(req):
+            if lattice.dim == 2 and req["kz"] is not None:
+                raise InputError(f"kz: the {lattice.name} lattice is two-dimensional; give kx, ky only")
+            req["norm"] = "cell" if req["norm"] == "dx2" else req["norm"]
+            k = [req["kx"], req["ky"]] + ([float(req["kz"] or 0.0)] if lattice.dim == 3 else [])
+            validate_lattice_parameters(lattice, req["kernel"], req["h_over_dx"], req["beta"], req["xi"], k,
+                                        req["formulation"], req["norm"], req["h_mode"], req["xi_form"])
+            field_direction(req["field"], lattice.dim)
+            if lattice.dim == 3:
+                req["kz"] = float(req["kz"] or 0.0)
+        else:
+            req["norm"] = "dx2" if req["norm"] == "cell" else req["norm"]
+            validate_parameters(req["kernel"], req["h_over_dx"], req["beta"], req["xi"], req["kx"], req["ky"],
+                                req["formulation"], req["norm"], req["h_mode"], req["xi_form"])
     except InputError as err:
         raise InputError(f"{prefix}{err}") from None
-    if req["kx"] == 0 and req["ky"] == 0:
+    if req["kx"] == 0 and req["ky"] == 0 and not req["kz"]:
         raise InputError(f"{prefix}kx, ky: k = 0 has no phase velocity; give |k| > 0")
     return req
+
+
+def _solve_group(params, members, requests):
+    """One vectorised solve for the requests `members` that share `params`: (result, mode names)."""
+    kx = np.array([requests[i]["kx"] for i in members], dtype=float)
+    ky = np.array([requests[i]["ky"] for i in members], dtype=float)
+    options = dict(formulation=params["formulation"], norm=params["norm"], h_mode=params["h_mode"],
+                   xi_form=params["xi_form"])
+    if not _is_general({**params, "kz": requests[members[0]]["kz"]}):
+        res = dispersion(params["kernel"], params["h_over_dx"], params["beta"], params["xi"], kx, ky, **options)
+        return res, ("fast", "slow")
+    lattice = LATTICES[params["lattice"]]
+    k = [kx, ky] + ([np.array([requests[i]["kz"] for i in members], dtype=float)] if lattice.dim == 3 else [])
+    res = lattice_dispersion(lattice, params["kernel"], params["h_over_dx"], params["beta"], params["xi"],
+                             np.stack(k, axis=-1), field=params["field"], **options)
+    return res, tuple(res.modes)
 
 
 def solve_requests(requests):
     """Results for a list of checked requests, in order; one vectorised solve per parameter set."""
     groups = defaultdict(list)
     for i, req in enumerate(requests):
-        groups[tuple(req[name] for name in GROUP_KEYS)].append(i)
+        groups[tuple(req[name] for name in GROUP_KEYS) + (req["kz"] is not None,)].append(i)
     results = [None] * len(requests)
     for key, members in groups.items():
         params = dict(zip(GROUP_KEYS, key))
-        kx = np.array([requests[i]["kx"] for i in members], dtype=float)
-        ky = np.array([requests[i]["ky"] for i in members], dtype=float)
-        res = dispersion(params["kernel"], params["h_over_dx"], params["beta"], params["xi"], kx, ky,
-                         formulation=params["formulation"], norm=params["norm"], h_mode=params["h_mode"],
-                         xi_form=params["xi_form"])
+        res, names = _solve_group(params, members, requests)
+        general = hasattr(res, "lattice")
         for j, i in enumerate(members):
             req = requests[i]
-            results[i] = {
+            record = {
                 "kernel": params["kernel"], "h_over_dx": params["h_over_dx"], "beta": params["beta"],
                 "xi": params["xi"], "kx": req["kx"], "ky": req["ky"], "formulation": params["formulation"],
                 "norm": params["norm"], "h_mode": params["h_mode"], "xi_form": params["xi_form"],
-                "modes": {"fast": _mode_record(res.fast, j), "slow": _mode_record(res.slow, j)},
             }
+            if general:
+                record.update(lattice=res.lattice, field=[float(v) for v in res.field])
+                if req["kz"] is not None:
+                    record["kz"] = req["kz"]
+            record["modes"] = {name: _mode_record(getattr(res, name), j) for name in names}
+            results[i] = record
     return results
 
 
 def _print_table(results):
     for res in results:
         h_mode = "" if res["h_mode"] == "constant" else f", variable h, xi_form={res['xi_form']}"
-        click.echo(f"{res['kernel']} h/dx={res['h_over_dx']} beta={res['beta']} xi={res['xi']} "
-                   f"k=({res['kx']}, {res['ky']}) pi/dx [{res['formulation']}, norm={res['norm']}{h_mode}]")
+        k = ", ".join(str(res[key]) for key in ("kx", "ky", "kz") if key in res)
+        where = "" if "lattice" not in res else f"{res['lattice']} lattice, B0 along ({', '.join(f'{v:.6g}' for v in res['field'])}), "
+        click.echo(f"{where}{res['kernel']} h/dx={res['h_over_dx']} beta={res['beta']} xi={res['xi']} "
+                   f"k=({k}) pi/dx [{res['formulation']}, norm={res['norm']}{h_mode}]")
+        width = max(len(name) for name in res["modes"])
         for name, mode in res["modes"].items():
             vel = "unstable" if mode["phase_velocity"] is None else f"{mode['phase_velocity']:.6g}"
             ratio = "-" if mode["ratio"] is None else f"{mode['ratio']:.6g}"
             kind = "compressible" if mode["compressible"] else "incompressible"
-            click.echo(f"  {name:4s} omega^2={mode['omega2']:.6g}  v={vel}  exact={mode['exact_phase_velocity']:.6g}"
+            click.echo(f"  {name:{width}s} omega^2={mode['omega2']:.6g}  v={vel}  exact={mode['exact_phase_velocity']:.6g}"
                        f"  ratio={ratio}  {kind}")
 
 
 @click.group()
 def linear():
-    """Linear dispersion analysis on a square lattice (paper eqs 19-24, 36)."""
+    """Linear dispersion analysis on a square lattice (paper eqs 19-24, 36) or another Bravais lattice."""
 
 
 @linear.command()
@@ -110,12 +175,19 @@ def linear():
 @click.option("--h-over-dx", "h_over_dx", type=float, required=True, help="Smoothing length h/dx (> 0).")
 @click.option("--beta", type=float, required=True, help="Plasma beta 8 pi P0/B0^2 (> 0).")
 @click.option("--xi", type=float, required=True, help="Size of the divergence correction, 0 <= xi <= 1.")
-@click.option("--kx", type=float, required=True, help="k_x in units of pi/dx, |kx| <= 1.")
-@click.option("--ky", type=float, required=True, help="k_y in units of pi/dx, |ky| <= 1.")
+@click.option("--kx", type=float, required=True,
+              help="k_x in units of pi/dx; |kx| <= 1 on the square lattice with B0 along x.")
+@click.option("--ky", type=float, required=True,
+              help="k_y in units of pi/dx; |ky| <= 1 on the square lattice with B0 along x.")
+@click.option("--kz", type=float, default=None, help="k_z in units of pi/dx (3D lattices; default 0).")
+@click.option("--lattice", type=click.Choice(list(LATTICES)), default="square", show_default=True,
+              help="The particles' Bravais lattice, one particle per dx^d (docs/explanation/lattices.md).")
+@click.option("--field", default=None, metavar="X,Y[,Z]",
+              help="Direction of B0, normalised (default: along x).")
 @click.option("--formulation", type=click.Choice(FORMULATIONS), default="standard", show_default=True,
               help="The matrix of eq 20 (standard SPMHD and GSPM) or of eq 36 (Morris).")
-@click.option("--norm", type=click.Choice(NORMS), default="sph", show_default=True,
-              help="m0/rho0 = 1/sum W (sph) or dx^2 (dx2).")
+@click.option("--norm", type=click.Choice(NORM_CHOICES), default="sph", show_default=True,
+              help="m0/rho0 = 1/sum W (sph) or the volume per particle dx^d (dx2 and cell alike).")
 @click.option("--h-mode", "h_mode", type=click.Choice(H_MODES), default="constant", show_default=True,
               help="Smoothing length fixed (the paper's analysis) or h = h_fact (m/rho)^(1/2) with the grad-h "
                    "factors (the engine's variable_h); --h-over-dx is then the unperturbed lattice's h.")
@@ -124,7 +196,7 @@ def linear():
                    "(paper, eq 7 as printed), as the engine's physics.xi_form.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def point(as_json, **options):
-    """Both modes at one wavevector."""
+    """Every mode at one wavevector (fast and slow; in 3D also the Alfven-like one)."""
     result = solve_requests([_checked_request(options, "options")])[0]
     if as_json:
         click.echo(json.dumps(result))
@@ -132,14 +204,15 @@ def point(as_json, **options):
         _print_table([result])
 
 
-@linear.command(short_help="Both modes at many wavevectors from a JSON file, in one process.")
+@linear.command(short_help="Every mode at many wavevectors from a JSON file, in one process.")
 @click.argument("requests_path", metavar="REQUESTS.json")
 @click.option("--json", "as_json", is_flag=True, help="Print the JSON list of results.")
 def points(requests_path, as_json):
-    """Both modes at many wavevectors, in one process.
+    """Every mode at many wavevectors, in one process.
 
     REQUESTS.json holds a JSON list of objects with the keys of `linear point` (kernel, h_over_dx, beta,
-    xi, kx, ky and optionally formulation, norm, h_mode, xi_form); `-` reads the list from stdin."""
+    xi, kx, ky and optionally formulation, norm, h_mode, xi_form, lattice, kz and field, a list of numbers);
+    `-` reads the list from stdin."""
     label = "stdin" if requests_path == "-" else requests_path
     try:
         if requests_path == "-":
