@@ -8,7 +8,7 @@ import pytest
 
 from spmrepro.errors import InputError
 from spmrepro.kernels import get_kernel
-from spmrepro.linear import (LATTICES, dispersion, exact_phase_velocities, grad_h_sums, lattice_dispersion,
+from spmrepro.linear import (LATTICES, dispersion, grad_h_sums, lattice_dispersion,
                              lattice_sums, stress_matrix, xi_min)
 from spmrepro.linear.bravais import bravais_sums, make_lattice
 
