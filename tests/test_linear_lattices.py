@@ -422,3 +422,21 @@ def test_bad_input_names_the_key(kwargs, key):
                            args.pop("xi"), args.pop("k"), **args)
     with pytest.raises(InputError, match="^primitive:"):
         make_lattice("flat", [[1, 0], [2, 0]])
+
+
+@pytest.mark.parametrize("name", ["sc", "bcc", "fcc"])
+def test_wave_along_the_field_in_3d(name):
+    """k along B0 (x), where the Alfven direction b x k is undefined: the sound wave is the compressible
+    branch, labelled slow at beta < 2 (c < c_a) and fast at beta > 2; the two transverse branches are
+    degenerate (the cube's four-fold axis) at the Alfven speed, one labelled alfven, the other fast or slow."""
+    k = np.array([[1e-4, 0.0, 0.0]])
+    for beta, sound in ((0.1, "slow"), (10.0, "fast")):
+        res = lattice_dispersion(name, "gaussian", 2.0, beta, 0.5, k)
+        ca = math.sqrt(2 / beta)
+        bound = 2 * (1 + 4 / beta) * (math.pi * 1e-4 * 2.0) ** 2  # the long-wave bound above, times v^2
+        assert res.modes[sound].compressible[0]
+        assert res.modes[sound].phase_velocity[0] == pytest.approx(1.0, rel=bound)
+        transverse = [m for m in res.modes.values() if not m.compressible[0]]
+        assert len(transverse) == 2 and any(m is res.alfven for m in transverse)
+        for mode in transverse:
+            assert mode.phase_velocity[0] == pytest.approx(ca, rel=bound / ca ** 2)
