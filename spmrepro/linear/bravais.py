@@ -44,7 +44,7 @@ K_CHUNK = 2048  # wavevectors per block of the phase matrix (bounds its memory t
 
 @dataclass(frozen=True)
 class Lattice:
-    """A Bravais lattice of one particle per cell of volume 1 (units dx^d).
+    """A Bravais lattice, one particle per cell (`make_lattice` scales the cell to volume dx^d = 1).
 
     primitive: rows a_i (d x d), units dx. reciprocal: rows b_i with a_i . b_j = 2 delta_ij, i.e. the
     reciprocal vectors 2 pi a*_i in units of pi/dx, the units of every wavevector here. points: the first
@@ -105,8 +105,8 @@ class Lattice:
 
 
 def make_lattice(name: str, primitive, points: dict | None = None) -> Lattice:
-    """A lattice from primitive vectors (rows) in any length unit, rescaled to cell volume 1 (dx^d);
-    `points` (Cartesian, in units of pi/a for the given vectors' length a = 1) are rescaled with it."""
+    """A lattice from primitive vectors (rows) in any length unit L, rescaled to cell volume 1 (dx^d);
+    `points` (Cartesian wavevectors in units of pi/L) are rescaled with them to units of pi/dx."""
     a = np.array(primitive, dtype=float)
     if a.ndim != 2 or a.shape[0] != a.shape[1] or a.shape[0] not in (2, 3) or not np.all(np.isfinite(a)):
         raise InputError(f"primitive: need 2 or 3 finite primitive vectors of that dimension, got {primitive!r}")
