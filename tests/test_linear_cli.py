@@ -112,6 +112,14 @@ def test_zero_wavevector_is_rejected():
     ("[{\"kernel\": \"cubic\", \"h_over_dx\": \"1\", \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0}]", "h_over_dx must be a number"),
     ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0, \"h_mode\": \"grad-h\"}]",
      "requests[0]: h_mode: unknown smoothing-length mode 'grad-h'"),
+    ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0, \"lattice\": [\"sc\"]}]",
+     "requests[0]: lattice must be a string"),
+    ("[{\"kernel\": [\"cubic\"], \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0}]",
+     "requests[0]: kernel must be a string"),
+    ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0, \"lattice\": \"sc\", "
+     "\"field\": {\"x\": 1}}]", "requests[0]: field: expected a list of numbers"),
+    ("[{\"kernel\": \"cubic\", \"h_over_dx\": 1, \"beta\": 0.1, \"xi\": 1, \"kx\": 0.5, \"ky\": 0, \"lattice\": \"hex\"}]",
+     "requests[0]: lattice: unknown lattice 'hex'"),
 ])
 def test_bad_points_file(tmp_path, content, needle):
     path = tmp_path / "in.json"

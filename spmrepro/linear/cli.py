@@ -72,11 +72,15 @@ def _checked_request(raw, where):
     unknown = sorted(set(raw) - set(REQUIRED_KEYS) - set(OPTIONAL_KEYS) - set(LATTICE_KEYS))
     if unknown:
         raise InputError(f"{where}: unknown key {unknown[0]!r}")
-    req = {**OPTIONAL_KEYS, **LATTICE_KEYS, **{key: value for key, value in raw.items() if value is not None}}
+    req = {**OPTIONAL_KEYS, **LATTICE_KEYS, **raw}
+    req.update({key: default for key, default in LATTICE_KEYS.items() if req[key] is None})
     numbers = ["h_over_dx", "beta", "xi", "kx", "ky"] + (["kz"] if req["kz"] is not None else [])
     for key in numbers:
         if isinstance(req[key], bool) or not isinstance(req[key], (int, float)):
             raise InputError(f"{where}: {key} must be a number, got {req[key]!r}")
+    for key in ("kernel", "formulation", "norm", "h_mode", "xi_form", "lattice"):
+        if not isinstance(req[key], str):
+            raise InputError(f"{where}: {key} must be a string, got {req[key]!r}")
     prefix = "" if where == "options" else f"{where}: "
     if req["lattice"] not in LATTICES:
         raise InputError(f"{prefix}lattice: unknown lattice {req['lattice']!r} (choose from {', '.join(LATTICES)})")
