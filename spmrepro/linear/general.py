@@ -42,8 +42,9 @@ from .dispersion import FORMULATIONS, H_MODES, XI_FORMS, Mode, alfven_speed_squa
 @dataclass(frozen=True)
 class LatticeDispersion:
     """All d branches of eq 19 at every wavevector k (..., d): `modes` maps 'fast', 'slow' (and in 3D
-    'alfven') to a Mode with arrays of the wavevector shape; `omega2` (..., d) are the eigenvalues of -A
-    by size (largest first, real part), `A` the matrix itself (..., d, d)."""
+    'alfven') to a Mode with arrays of the wavevector shape (its eigenvector a complex unit vector, real up
+    to a phase where omega^2 is real); `omega2` (..., d) are the eigenvalues of -A by size (largest first,
+    real part), `A` the matrix itself (..., d, d); cos_theta = k_hat . field (1 at k = 0)."""
 
     lattice: str
     k: np.ndarray
