@@ -1,15 +1,15 @@
 """How much of the GSPM pair loop is the Riemann iteration, on a run's state: an experiment on variants of the loop.
 
-The pair loop of the `riemann` stress takes each pair's acoustic P* and iterates the pairs whose start is
-not exact (a pressure jump above riemann.ACOUSTIC_LIMIT on either side; terms/riemann.py). The iteration
+The pair loop of the `riemann` stress takes each pair's second-order start of P* and iterates the pairs whose
+start is not exact (a pressure jump above riemann.START_LIMIT on either side; terms/riemann.py). The iteration
 is scalar code with a sqrt or two pows per wave and per update. On the state of a `spmrepro simulate` run
 directory (its checkpoint.npz, scene from its summary.json), this script compiles two variants of the
 effect set's generated module beside the real one, in a temporary directory:
   counting   the div v sums replaced by sums of the iterate flag, of 1, and of each pair's number of
-             updates (the engine's riemann.pressure_update, counted in the iteration's own loop): the pairs
+             updates (riemann.iterate_pressure_counted, the engine's iteration): the pairs
              that iterate, all pairs and the updates (each pair is added to both its particles, so the sums
              are halved)
-  no-iter    the iteration skipped (every pair keeps its acoustic start)
+  no-iter    the iteration skipped (every pair keeps its start)
 and times the real loop and `no-iter` on the same state, in alternating rounds (REPEATS evaluations each,
 median). The variants are experiments, not the engine: only the real loop's numbers are results.
 
@@ -37,19 +37,12 @@ ITERATE = "if w[ITERATE + j] != 0.0:"
 ITERATION_CALL = "w[P_STAR + j] = iterate_pressure("
 COUNTER = '''
 
-from spmrepro.sim.riemann import RIEMANN_ITERATIONS, pressure_update
+from spmrepro.sim.riemann import iterate_pressure_counted
 
 
 @numba.njit(inline="always")
 def count_updates(p, pl, vl, cl, gl, pr, vr, cr, gr):
-    """riemann.iterate_pressure's loop, returning its number of updates instead of P*."""
-    n = 0
-    for _ in range(RIEMANN_ITERATIONS):
-        p, converged = pressure_update(p, pl, vl, cl, gl, pr, vr, cr, gr)
-        n += 1
-        if converged:
-            break
-    return float(n)
+    return float(iterate_pressure_counted(p, pl, vl, cl, gl, pr, vr, cr, gr)[1])
 '''
 
 

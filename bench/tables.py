@@ -59,7 +59,7 @@ def engine_table(d) -> list[str]:
     return out
 
 
-def against_table(d) -> list[str]:
+def against_table(d, source="against.json") -> list[str]:
     names = {"gspm-blast": "full GSPM step", "hydro-central": "central hydrodynamics"}
     rows = []
     for scene, s in d["scenes"].items():
@@ -68,9 +68,16 @@ def against_table(d) -> list[str]:
         rows.append([names.get(scene, scene), "median", f"**{s['median_ratio']['1']:.3f}**",
                      f"**{s['median_ratio']['2']:.3f}**"])
     stored = d.get("rev_stored_rates", {})
-    out = [f"**Against revision {d['rev']}**, each scene's full step at {d['n']}² run in alternating rounds "
-           f"(median of {d['repeats']} per round): this tree's rate over {d['rev']}'s. Regenerate: "
-           f"`python bench/against.py --rev {d['rev']}` → `bench/results/against.json`.", ""]
+    runs = [scene for scene in d["scenes"] if "/" in scene]
+    if runs:
+        what = (f"the full step on the state the pipeline's run `{runs[0]}` saved at its end (the 512² blast wave at "
+                f"t = 0.03), {d.get('steps', 4)} steps from its checkpoint per timing,")
+        command = f"python bench/against.py --rev {d['rev']} --run {runs[0]} --output bench/results/{source}"
+    else:
+        what = f"each scene's full step at {d['n']}²"
+        command = f"python bench/against.py --rev {d['rev']}` → `bench/results/{source}"
+    out = [f"**Against revision {d['rev']}**, {what} run in alternating rounds (median of {d['repeats']} per round): "
+           f"this tree's rate over {d['rev']}'s. Regenerate: `{command}`.", ""]
     out += _table(["scene", "round", "1 thread", "2 threads"], rows)
     if stored:
         out += ["", f"{d['rev']}'s own stored rates of the full GSPM step were {_rate(stored['1'])} (1 thread) and "
@@ -165,7 +172,8 @@ def pipeline_table(d) -> list[str]:
     return out
 
 
-TABLES = (("engine.json", engine_table), ("against.json", against_table), ("memory.json", memory_table),
+TABLES = (("engine.json", engine_table), ("against.json", against_table),
+          ("against_blast512.json", lambda d: against_table(d, "against_blast512.json")), ("memory.json", memory_table),
           ("step_split.json", step_split_table), ("riemann_iteration.json", riemann_iteration_table),
           ("job_threads.json", job_threads_table),
           ("linear_maps.json", linear_maps_table), ("pipeline.json", pipeline_table))

@@ -113,17 +113,25 @@ def two_rarefaction_start(pl, vl, cl, gl, pr, vr, cr, gr):
 
 
 @numba.njit(inline="always")
-def iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr):
+def iterate_pressure_counted(p, pl, vl, cl, gl, pr, vr, cr, gr):
     """P* by the two-shock/rarefaction iteration from the start p, until |dP*| < 1e-6 P* or
-    RIEMANN_ITERATIONS updates ([I02]: 5 are enough); where the acoustic P* lies below both sides'
-    pressures (both waves rarefactions), from `two_rarefaction_start` instead."""
+    RIEMANN_ITERATIONS updates ([I02]: 5 are enough), and the number of updates taken; where the acoustic
+    P* lies below both sides' pressures (both waves rarefactions), from `two_rarefaction_start` instead."""
     if (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr) < min(pl, pr):
         p = two_rarefaction_start(pl, vl, cl, gl, pr, vr, cr, gr)
+    n = 0
     for _ in range(RIEMANN_ITERATIONS):
         p, converged = pressure_update(p, pl, vl, cl, gl, pr, vr, cr, gr)
+        n += 1
         if converged:
             break
-    return p
+    return p, n
+
+
+@numba.njit(inline="always")
+def iterate_pressure(p, pl, vl, cl, gl, pr, vr, cr, gr):
+    """P* of `iterate_pressure_counted`."""
+    return iterate_pressure_counted(p, pl, vl, cl, gl, pr, vr, cr, gr)[0]
 
 
 @numba.njit(cache=True, inline="always")
