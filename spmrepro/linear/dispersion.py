@@ -200,9 +200,8 @@ def _eigen_2x2(m):
     return lam, np.stack(vecs, axis=-2), scale
 
 
-def validate_parameters(kernel, h_over_dx, beta, xi, kx, ky, formulation, norm, h_mode="constant",
-                        xi_form="symmetric"):
-    """Raise InputError naming the first bad parameter and its value."""
+def validate_scheme(kernel, h_over_dx, beta, xi, formulation, norm, h_mode, xi_form, norms=NORMS):
+    """Raise InputError naming the first bad scheme parameter (any lattice) and its value."""
     if kernel not in KERNELS:
         raise InputError(f"kernel: unknown kernel {kernel!r} (choose from {', '.join(KERNELS)})")
     for name, value in (("h_over_dx", h_over_dx), ("beta", beta)):
@@ -212,12 +211,18 @@ def validate_parameters(kernel, h_over_dx, beta, xi, kx, ky, formulation, norm, 
         raise InputError(f"xi: must be in [0, 1], got {xi!r}")
     if formulation not in FORMULATIONS:
         raise InputError(f"formulation: unknown formulation {formulation!r} (choose from {', '.join(FORMULATIONS)})")
-    if norm not in NORMS:
-        raise InputError(f"norm: unknown normalisation {norm!r} (choose from {', '.join(NORMS)})")
+    if norm not in norms:
+        raise InputError(f"norm: unknown normalisation {norm!r} (choose from {', '.join(norms)})")
     if h_mode not in H_MODES:
         raise InputError(f"h_mode: unknown smoothing-length mode {h_mode!r} (choose from {', '.join(H_MODES)})")
     if xi_form not in XI_FORMS:
         raise InputError(f"xi_form: unknown form {xi_form!r} (choose from {', '.join(XI_FORMS)})")
+
+
+def validate_parameters(kernel, h_over_dx, beta, xi, kx, ky, formulation, norm, h_mode="constant",
+                        xi_form="symmetric"):
+    """Raise InputError naming the first bad parameter and its value."""
+    validate_scheme(kernel, h_over_dx, beta, xi, formulation, norm, h_mode, xi_form)
     for name, value in (("kx", kx), ("ky", ky)):
         arr = np.asarray(value, dtype=float)
         if not np.all(np.isfinite(arr)) or np.any(np.abs(arr) > 1.0):

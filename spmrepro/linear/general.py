@@ -34,9 +34,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..kernels import KERNELS
 from .bravais import LATTICE_NORMS, Lattice, bravais_sums, get_lattice
-from .dispersion import FORMULATIONS, H_MODES, XI_FORMS, Mode, alfven_speed_squared, _exact_from_cos2
+from .dispersion import FORMULATIONS, XI_FORMS, Mode, _exact_from_cos2, alfven_speed_squared, validate_scheme
 
 
 @dataclass(frozen=True)
@@ -133,21 +132,7 @@ def lattice_matrix(sums, b_hat, beta, xi, formulation="standard", grad_h=None, x
 
 def validate_lattice_parameters(lattice, kernel, h_over_dx, beta, xi, k, formulation, norm, h_mode, xi_form):
     """Raise InputError naming the first bad parameter and its value."""
-    if kernel not in KERNELS:
-        raise InputError(f"kernel: unknown kernel {kernel!r} (choose from {', '.join(KERNELS)})")
-    for name, value in (("h_over_dx", h_over_dx), ("beta", beta)):
-        if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value > 0):
-            raise InputError(f"{name}: must be a positive number, got {value!r}")
-    if not (isinstance(xi, (int, float, np.floating, np.integer)) and 0.0 <= xi <= 1.0):
-        raise InputError(f"xi: must be in [0, 1], got {xi!r}")
-    if formulation not in FORMULATIONS:
-        raise InputError(f"formulation: unknown formulation {formulation!r} (choose from {', '.join(FORMULATIONS)})")
-    if norm not in LATTICE_NORMS:
-        raise InputError(f"norm: unknown normalisation {norm!r} (choose from {', '.join(LATTICE_NORMS)})")
-    if h_mode not in H_MODES:
-        raise InputError(f"h_mode: unknown smoothing-length mode {h_mode!r} (choose from {', '.join(H_MODES)})")
-    if xi_form not in XI_FORMS:
-        raise InputError(f"xi_form: unknown form {xi_form!r} (choose from {', '.join(XI_FORMS)})")
+    validate_scheme(kernel, h_over_dx, beta, xi, formulation, norm, h_mode, xi_form, norms=LATTICE_NORMS)
     k = np.asarray(k, dtype=float)
     if k.ndim == 0 or k.shape[-1] != lattice.dim:
         raise InputError(f"k: the {lattice.name} lattice needs wavevectors with {lattice.dim} components, "
