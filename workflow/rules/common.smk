@@ -383,3 +383,77 @@ def atlas_pulse_sentences(wildcards, input):
         return []
     return [line for line in pulse_lines(read_table(input.table), ATLAS["report"]["threshold"])
             if line.startswith("At beta = ")]
+
+
+# The convergence study (workflow/rules/convergence.smk): config `convergence.<experiment>`.
+CONVERGENCE = config.get("convergence") or {}
+
+
+def convergence_levels(experiment):
+    """{level id: particles.settled.count} of the experiment's resolutions."""
+    return {f"{nx}x{ny}": [nx, ny] for nx, ny in CONVERGENCE[experiment]["counts"]}
+
+
+def convergence_runs(experiment):
+    sweep = CONVERGENCE[experiment].get("sweep", config["simulate"][experiment].get("sweep", {}))
+    return sweep_runs(sweep)
+
+
+def _level_sets(experiment, level, values):
+    return {**_sets(experiment, values), "particles.settled.count": convergence_levels(experiment)[level]}
+
+
+@functools.cache
+def convergence_scene(experiment, level, run):
+    return resolve_with(experiment, _level_sets(experiment, level, convergence_runs(experiment)[run]))
+
+
+def check_convergence_scenes():
+    """Every resolution's runs resolved before any job starts: a bad count or sweep is one line."""
+    for experiment in CONVERGENCE:
+        if experiment not in config.get("simulate", {}):
+            sys.exit(f"spmrepro: error: convergence.{experiment}: no simulate.{experiment} to take its runs from")
+        for level in convergence_levels(experiment):
+            for run in convergence_runs(experiment):
+                try:
+                    scene = convergence_scene(experiment, level, run)
+                except InputError as err:
+                    sys.exit(f"spmrepro: error: convergence.{experiment} (count {level}, run {run}): {err}")
+                if scene["particles"].get("settled") is None:
+                    sys.exit(f"spmrepro: error: convergence.{experiment}: its scene has no particles.settled, "
+                             "so counts cannot set its resolution")
+
+
+def _level_settled(wildcards):
+    kernel = convergence_scene(wildcards.experiment, wildcards.level, wildcards.run)["kernel"]
+    return results_path(f"convergence/{wildcards.experiment}/{wildcards.level}/settled-{kernel}.npz")
+
+
+def _particle_ratio(wildcards):
+    """The resolution's particle count over that of the experiment's runs under `simulate` (the measured ones)."""
+    nx, ny = convergence_levels(wildcards.experiment)[wildcards.level]
+    mx, my = resolved_run_scene(wildcards.experiment, next(iter(experiment_runs(wildcards.experiment))))["particles"]["settled"]["count"]
+    return nx * ny / (mx * my)
+
+
+# A run's cost from the cost table's measurement of the same run at the default resolution (simulate.smk),
+# scaled: particles x steps grows as (particle ratio)^(3/2); a hydrostatic run ends when it has relaxed,
+# which takes a time growing as 1/spacing (the drag acts per step), one more factor (ratio)^(1/2).
+COST_EXPONENT = {"hydrostatic": 2.0}
+
+
+def convergence_mem_mb(wildcards):
+    cost = _cost("simulate", wildcards.experiment, f"{wildcards.experiment}.{wildcards.run}")
+    return int(1.5 * cost[1] * max(_particle_ratio(wildcards), 1.0) + 100) if cost else 1000
+
+
+def convergence_runtime(wildcards):
+    cost = _cost("simulate", wildcards.experiment, f"{wildcards.experiment}.{wildcards.run}")
+    if not cost:
+        return 60
+    scale = _particle_ratio(wildcards) ** COST_EXPONENT.get(wildcards.experiment, 1.5)
+    return int((2 * cost[0] * scale + COLD_COMPILE_S) / 60) + 1
+
+
+def convergence_data():
+    return [results_path(f"convergence/{e}/{level}.npz") for e in CONVERGENCE for level in convergence_levels(e)]
