@@ -49,6 +49,12 @@ def _wave(x, c, gam):
 
 
 @numba.njit(inline="always")
+def acoustic_pressure(pl, vl, cl, pr, vr, cr):
+    """P*_0 of the linearised balance v_L - (P* - P_L)/C_L = v_R + (P* - P_R)/C_R (physics §6.4)."""
+    return (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr)
+
+
+@numba.njit(inline="always")
 def pressure_start(pl, vl, cl, gl, pr, vr, cr, gr):
     """P* of the compressive problem to second order in the jumps, and whether it must be iterated
     (physics §6.4).
@@ -61,7 +67,7 @@ def pressure_start(pl, vl, cl, gl, pr, vr, cr, gr):
     so that the pair loop computes it for a chunk of pairs in one vectorised loop.
     """
     floor = PRESSURE_FLOOR * min(pl, pr)
-    p0 = (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr)
+    p0 = acoustic_pressure(pl, vl, cl, pr, vr, cr)
     dl = p0 - pl
     dr = p0 - pr
     al = (gl + 1.0) / (2.0 * gl)
@@ -117,7 +123,7 @@ def iterate_pressure_counted(p, pl, vl, cl, gl, pr, vr, cr, gr):
     """P* by the two-shock/rarefaction iteration from the start p, until |dP*| < 1e-6 P* or
     RIEMANN_ITERATIONS updates ([I02]: 5 are enough), and the number of updates taken; where the acoustic
     P* lies below both sides' pressures (both waves rarefactions), from `two_rarefaction_start` instead."""
-    if (cr * pl + cl * pr - cl * cr * (vr - vl)) / (cl + cr) < min(pl, pr):
+    if acoustic_pressure(pl, vl, cl, pr, vr, cr) < min(pl, pr):
         p = two_rarefaction_start(pl, vl, cl, gl, pr, vr, cr, gr)
     n = 0
     for _ in range(RIEMANN_ITERATIONS):
