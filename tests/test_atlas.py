@@ -6,7 +6,7 @@ import subprocess
 
 import numpy as np
 import pytest
-from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, snakemake, snapshot
+from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, quick_target, snakemake, snapshot
 
 from spmrepro.atlas.linear import lattice_neighbours, worst_errors
 from spmrepro.atlas.pareto import pareto_front
@@ -180,10 +180,7 @@ def test_bad_spec_is_one_line_exit_2(tmp_path):
 
 @pytest.fixture(scope="module")
 def atlas_run(tmp_path_factory):
-    workdir = copy_workflow(tmp_path_factory.mktemp("atlas"))
-    before = snapshot(workdir)
-    log = snakemake(workdir, *QUICK, "--", "accuracy_cost")
-    return workdir, log, before
+    return quick_target(tmp_path_factory, "atlas", "accuracy_cost")
 
 
 def test_quick_atlas_measures_every_part(atlas_run):

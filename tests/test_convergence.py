@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, run, snakemake, snapshot
+from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, quick_target, run, snakemake, snapshot
 
 from spmrepro.checks.convergence import default_resolution
 from spmrepro.experiments.snapshot import Snapshot, measures_array, momentum_injected
@@ -56,10 +56,7 @@ def test_the_tolerance_is_the_finest_resolutions():
 
 @pytest.fixture(scope="module")
 def convergence_run(tmp_path_factory):
-    workdir = copy_workflow(tmp_path_factory.mktemp("convergence"))
-    before = snapshot(workdir)
-    log = snakemake(workdir, *QUICK, "--", "convergence")
-    return workdir, log, before
+    return quick_target(tmp_path_factory, "convergence", "convergence")
 
 
 def test_quick_convergence_tables_every_resolution_and_states_the_default(convergence_run):

@@ -71,12 +71,18 @@ def edit(path: Path):
     path.write_text(path.read_text() + "\n# an edit\n")
 
 
+def quick_target(tmp_path_factory, name, *targets):
+    """A fresh copy made by `snakemake` of the quick config's `targets` (default: all): (workdir, its log, the
+    committed results before)."""
+    workdir = copy_workflow(tmp_path_factory.mktemp(name))
+    before = snapshot(workdir)
+    log = snakemake(workdir, *QUICK, *(("--", *targets) if targets else ()))
+    return workdir, log, before
+
+
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
-    workdir = copy_workflow(tmp_path_factory.mktemp("pipeline"))
-    before = snapshot(workdir)
-    log = snakemake(workdir, *QUICK)
-    return workdir, log, before
+    return quick_target(tmp_path_factory, "pipeline")
 
 
 def test_dry_run_lists_every_figure(tmp_path):
