@@ -173,8 +173,10 @@ def main(argv=None):
                 line += (f"; the target {TARGET[t]:.2e} is {TARGET[t] / stored[t]:.3f} x the {stored[t]:.3e} "
                          f"that {args.rev}'s bench/results/engine.json holds")
             print(line)
-    args.output.write_text(json.dumps({"rev": args.rev, "n": args.n, "repeats": args.repeats, "scenes": scenes,
-                                       "rev_stored_rates": stored}, indent=2) + "\n")
+    record = {"rev": args.rev, "n": args.n, "repeats": args.repeats, "scenes": scenes, "rev_stored_rates": stored}
+    if args.run is not None:
+        record["steps"] = args.steps
+    args.output.write_text(json.dumps(record, indent=2) + "\n")
 
 if __name__ == "__main__":
     main()

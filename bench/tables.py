@@ -70,8 +70,7 @@ def against_table(d, source="against.json") -> list[str]:
     stored = d.get("rev_stored_rates", {})
     runs = [scene for scene in d["scenes"] if "/" in scene]
     if runs:
-        what = (f"the full step on the state the pipeline's run `{runs[0]}` saved at its end (the 512² blast wave at "
-                f"t = 0.03), {d.get('steps', 4)} steps from its checkpoint per timing,")
+        what = f"the full step on the state the run `{runs[0]}` saved at its end, {d['steps']} steps from it per timing,"
         command = f"python bench/against.py --rev {d['rev']} --run {runs[0]} --output bench/results/{source}"
     else:
         what = f"each scene's full step at {d['n']}²"
