@@ -39,25 +39,37 @@ def exact_velocity(x, t, amplitude, width, centre=0.0, sound_speed=1.0):
 
 
 def pulse_parameters(snap) -> dict:
-    """Amplitude, width, centre and sound speed of the scene's pulse (width_h in units of h0 = h_fact dx), from
-    the resolved scene."""
+    """Amplitude, width, centre and sound speed of the scene's pulse (width_h in units of h0 = h_fact dx), and the
+    lattice's columns of distinct x (`columns` of them, `spacing` apart; spmrepro.linear.pulse.row_columns), from
+    the resolved scene. dx: the column spacing on the square lattice, sqrt(area per particle) on the hexagonal."""
+    from ..linear.pulse import row_columns
+
     pulse = snap.setting("initial.pulse")
     if not isinstance(pulse, dict):
         raise InputError(f"snapshot: {snap.path} has no initial.pulse (not an isolated-wave run)")
     lo, hi = np.array(snap.setting("box.lo")), np.array(snap.setting("box.hi"))
     nx, ny = snap.setting("particles.lattice")
-    dx = (hi[0] - lo[0]) / nx
+    lattice = str(snap.setting("particles.lattice_kind", "square"))
     cell = float(np.prod(hi - lo)) / (nx * ny)
+    if lattice == "square":
+        dx = spacing = (hi[0] - lo[0]) / nx
+        columns = int(nx)
+    else:
+        dx = math.sqrt(cell)
+        per_row = row_columns(lattice)[1]
+        spacing = (hi[0] - lo[0]) / (nx * per_row)
+        columns = int(nx * per_row)
     h0 = float(snap.setting("h_fact")) * math.sqrt(cell)
     width = float(pulse["width"]) if "width" in pulse else float(pulse["width_h"]) * h0
     return {"amplitude": float(pulse["amplitude"]), "width": width, "centre": float(pulse["centre"]),
             "sound_speed": float(snap.setting("physics.eos.sound_speed")), "dx": dx, "h0": h0,
-            "lo_x": float(lo[0]), "columns": int(nx)}
+            "lo_x": float(lo[0]), "columns": columns, "spacing": spacing, "row": int(nx), "lattice": lattice}
 
 
 def column_profile(snap, p) -> tuple[np.ndarray, np.ndarray]:
-    """Mean x and mean v_x of every lattice column (particles move far less than dx/2 in this test)."""
-    column = np.clip(np.rint((snap["x"][:, 0] - p["lo_x"]) / p["dx"] - 0.5).astype(np.int64), 0, p["columns"] - 1)
+    """Mean x and mean v_x of every lattice column (particles move far less than half a column spacing here)."""
+    column = np.clip(np.rint((snap["x"][:, 0] - p["lo_x"]) / p["spacing"] - 0.5).astype(np.int64), 0,
+                     p["columns"] - 1)
     count = np.bincount(column, minlength=p["columns"])
     if (count == 0).any():
         raise InputError(f"snapshot: {snap.path}: lattice columns are no longer intact; not an isolated-wave state")
@@ -102,11 +114,11 @@ def linear_prediction(snap, p) -> tuple[np.ndarray, np.ndarray]:
     from ..linear.pulse import pulse
 
     if snap.beta is None:  # the solver's units need a field (c_a^2 = 2/beta): no prediction, NaN
-        x = p["centre"] + (np.arange(p["columns"]) + 0.5 - p["columns"] / 2) * p["dx"]
+        x = p["centre"] + (np.arange(p["columns"]) + 0.5 - p["columns"] / 2) * p["spacing"]
         return x, np.full(p["columns"], np.nan)
-    x, v = pulse(snap.kernel, p["h0"] / p["dx"], snap.beta, snap.xi, p["columns"], p["dx"], p["amplitude"], p["width"],
+    x, v = pulse(snap.kernel, p["h0"] / p["dx"], snap.beta, snap.xi, p["row"], p["dx"], p["amplitude"], p["width"],
                  snap.t, h_mode="variable" if snap.setting("variable_h") else "constant",
-                 xi_form=str(snap.setting("physics.xi_form")), sound_speed=p["sound_speed"])
+                 xi_form=str(snap.setting("physics.xi_form")), sound_speed=p["sound_speed"], lattice=p["lattice"])
     return x + p["centre"], v
 
 

@@ -176,6 +176,8 @@ def _check_rules(cfg: dict, r: dict) -> None:
     parts = r["particles"] or {}
     if ("lattice" in parts) == ("settled" in parts):
         raise InputError("particles: give exactly one of lattice or settled")
+    if "lattice_kind" in parts and "settled" in parts:
+        raise InputError("particles.lattice_kind: only used with particles.lattice")
     init = r["initial"]
     for where, section in [("initial.", init)] + [(f"initial.{s}.", init[s]) for s in ("left", "right") if _on(init[s])]:
         if eos["kind"] == "isothermal" and "pressure" in section:
@@ -317,7 +319,7 @@ def _positions(r: dict, box: Box, physics: Physics, positions) -> np.ndarray:
             raise InputError("--particles: the scene puts its particles on a lattice (particles.lattice)")
         nx, ny = r["particles"]["lattice"]
         _check_memory(nx * ny, physics)
-        return lattice_positions(box, (nx, ny))
+        return lattice_positions(box, (nx, ny), r["particles"].get("lattice_kind", "square"))
     if positions is None:
         raise InputError("particles.settled: needs the settled positions: pass --particles FILE "
                          "(made by: spmrepro settle SCENE.yaml --output FILE)")

@@ -75,6 +75,15 @@ properties:
         description: >
           [nx, ny]: nx × ny particles on a rectangular lattice, offset half a spacing from the box edges.
         $ref: "#/$defs/count"
+      lattice_kind:
+        description: >
+          The arrangement of `lattice` (absent: `square`). `square`: nx × ny particles on a rectangular
+          lattice, offset half a spacing from the box edges. `hexagonal`: a triangular lattice, ny rows of
+          nx particles spaced a = L_x/nx along x, every other row offset by a/2 (the columns of distinct x
+          are a/2 apart, the first a/4 from the box edge), rows a √3/2 apart; ny must be even, both
+          boundaries periodic and the box height ny a √3/2 (to a relative 1e-6). The area per particle is
+          L_x L_y/(nx ny) on both, so `h_fact` and the particle mass mean the same.
+        enum: [square, hexagonal]
       settled:
         description: >
           nx·ny particles at random positions relaxed into a glass by `spmrepro settle`. The run needs the

@@ -111,17 +111,51 @@ class State:
         return State(**{k: a.copy() for k, a in self.arrays().items()}, t=self.t, step=self.step)
 
 
-def lattice_positions(box: Box, shape: tuple[int, int]) -> np.ndarray:
-    """Square/rectangular lattice offset half a spacing from the box edges (physics §10), shape (nx*ny, 2)."""
+LATTICE_KINDS = ("square", "hexagonal")
+HEX_FIT = 1e-6  # relative mismatch allowed between the box height and ny hexagonal row spacings
+
+
+def lattice_positions(box: Box, shape: tuple[int, int], kind: str = "square") -> np.ndarray:
+    """Particle positions of a lattice filling the box, shape (nx*ny, 2) (physics §10).
+
+    square: the rectangular lattice of nx x ny points offset half a spacing from the box edges.
+    hexagonal: ny rows of nx particles spaced a = L_x/nx along x, every other row offset by a/2 (rows at
+    x = lo + (i + 1/4) a and lo + (i + 3/4) a, so the columns of distinct x are spaced a/2 with half a column
+    from each edge), rows dy = L_y/ny apart; a triangular lattice when dy = a sqrt(3)/2, which the box must
+    give to HEX_FIT, with ny even and both axes periodic so the periodic images continue it.
+    """
     nx, ny = shape
     if nx < 1 or ny < 1:
         raise InputError(f"particles.lattice: need positive counts, got {list(shape)!r}")
+    if kind not in LATTICE_KINDS:
+        raise InputError(f"particles.lattice_kind: unknown kind {kind!r} (choose from {', '.join(LATTICE_KINDS)})")
     dx = (box.hi[0] - box.lo[0]) / nx
     dy = (box.hi[1] - box.lo[1]) / ny
+    if kind == "hexagonal":
+        _check_hexagonal(box, nx, ny, dx, dy)
+        gx = box.lo[0] + (np.arange(nx) + 0.25) * dx
+        gy = box.lo[1] + (np.arange(ny) + 0.5) * dy
+        X = gx[:, None] + 0.5 * dx * (np.arange(ny) % 2)[None, :]
+        Y = np.broadcast_to(gy[None, :], X.shape)
+        return np.ascontiguousarray(np.stack([X.ravel(), Y.ravel()], axis=1))
     gx = box.lo[0] + (np.arange(nx) + 0.5) * dx
     gy = box.lo[1] + (np.arange(ny) + 0.5) * dy
     X, Y = np.meshgrid(gx, gy, indexing="ij")
     return np.ascontiguousarray(np.stack([X.ravel(), Y.ravel()], axis=1))
+
+
+def _check_hexagonal(box: Box, nx: int, ny: int, dx: float, dy: float) -> None:
+    if box.boundary != (PERIODIC, PERIODIC):
+        raise InputError("box.boundary: the hexagonal lattice needs [periodic, periodic] (a wall's mirror images "
+                         "of offset rows are not the lattice)")
+    if ny % 2:
+        raise InputError(f"particles.lattice: the hexagonal lattice in a periodic box needs an even number of rows, "
+                         f"got ny = {ny}")
+    height = ny * dx * math.sqrt(3.0) / 2.0
+    if abs(dy * ny - height) > HEX_FIT * height:
+        raise InputError(f"box.hi[1]: the box height {dy * ny!r} does not hold the {ny} rows of the hexagonal "
+                         f"lattice of spacing {dx!r} along x (particles.lattice {[nx, ny]}): the height must be "
+                         f"{ny} x {dx!r} x sqrt(3)/2 = {height!r}, box.hi[1] = {box.lo[1] + height!r}")
 
 
 def particle_state(x: np.ndarray, box: Box, rho0: float, h_fact: float) -> State:
