@@ -27,6 +27,7 @@ paper's experiments are in [`config/scenes/`](../../config/scenes/):
 | file | experiment | particles | physics |
 |---|---|---|---|
 | `isolated-wave.yaml` | Fig 8, an isolated pulse | lattice 800 × 16 over −4 < x < 4, Δx = 0.01, constant h | isothermal, `central`, β = 0.1 |
+| `isolated-wave-hexagonal.yaml` | Fig 8's pulse on the hexagonal lattice | hexagonal lattice, 16 rows of 800 over −4 < x < 4, spacing 0.01 along x, constant h | as `isolated-wave.yaml` |
 | `colliding-flows.yaml` | Fig 9 | settled 1400 × 25 over −3.5 < x < 3.5, periodic | isothermal, `riemann`, cleaning, v = ±3.75, β = 0.1 |
 | `hydrostatic.yaml` | Fig 10 | settled 200 × 25, walls at x = ±2 | isothermal, `riemann`, cleaning, g_x = −2 tanh x, drag 0.005, stops when max\\|v\\| < 10⁻³ |
 | `blast-wave.yaml` | Fig 11 | lattice 512 × 512, periodic unit box | adiabatic γ = 1.4, `riemann`, cleaning, P = 100 inside r < 0.125 |

@@ -102,8 +102,8 @@ def fourier_resample(v, length, x0, x_new):
 
 
 def square_on_hex(xi, nx, amplitude, width, t):
-    """The square lattice's prediction (same area per particle dx^2, h/dx, box length to a column) at the
-    hexagonal lattice's columns."""
+    """The square lattice's prediction (same area per particle dx^2 and h/dx; its box 172 columns long, 1.6007
+    against 1.6, which moves a train wrapped round the box by 0.07 dx) at the hexagonal lattice's columns."""
     columns = int(round(nx * ROW / DX))
     xs, vs = pulse("truncated-gaussian", 1.2, 0.1, xi, columns, DX, amplitude, width, t)
     xh = pulse("truncated-gaussian", 1.2, 0.1, xi, nx, DX, amplitude, width, t, lattice="hexagonal")[0]
@@ -118,14 +118,15 @@ def square_on_hex(xi, nx, amplitude, width, t):
 ENGINE_TOLERANCE = {0.5: 2e-2, 1.0: 2e-3}
 
 
-def test_hexagonal_prediction_is_not_the_square_one():
-    """Where the two lattices' dispersions differ (the long-wavelength sound speed along B0 at xi = 1/2 is
-    0.9895 c on the hexagonal lattice, 0.9973 c on the square one), their pulses differ by more than the
-    engine check's tolerance."""
+@pytest.mark.parametrize("xi", [1.0, 0.5])
+def test_hexagonal_prediction_is_not_the_square_one(xi):
+    """Where the two lattices' dispersions differ (the long-wavelength sound speed along B0 is 0.895 c (xi = 1)
+    and 0.9895 c (xi = 1/2) on the hexagonal lattice, 0.973 c and 0.9973 c on the square one), their pulses
+    differ by more than twice the engine check's tolerance (by 0.16 and 5.6e-2 of A)."""
     width = 3 * 1.2 * DX
-    xh, vh = pulse("truncated-gaussian", 1.2, 0.1, 0.5, 160, DX, 1.0, width, 0.6, lattice="hexagonal")
-    vs = square_on_hex(0.5, 160, 1.0, width, 0.6)
-    assert np.abs(vh - vs).max() > 2 * ENGINE_TOLERANCE[0.5]
+    xh, vh = pulse("truncated-gaussian", 1.2, 0.1, xi, 160, DX, 1.0, width, 0.6, lattice="hexagonal")
+    vs = square_on_hex(xi, 160, 1.0, width, 0.6)
+    assert np.abs(vh - vs).max() > 2 * ENGINE_TOLERANCE[xi]
 
 
 @pytest.mark.slow  # ~20-50 s each: 1714 engine steps of 320 particles
@@ -133,12 +134,11 @@ def test_hexagonal_prediction_is_not_the_square_one():
 def test_engine_pulse_on_the_hexagonal_lattice_follows_its_prediction(xi):
     """The isolated wave (truncated Gaussian, h = 1.2 dx, beta = 0.1, width 3h, t = 0.6) on a periodic strip of
     two hexagonal rows of 160 particles, run by the engine at dt = 3.5e-4, is the hexagonal lattice's linear
-    pulse to ENGINE_TOLERANCE[xi] of the amplitude, measured through the isolated-wave analysis; at xi = 1/2,
-    where the pulse stays compact, the square lattice's pulse is farther than the tolerance."""
+    pulse to ENGINE_TOLERANCE[xi] of the amplitude, measured through the isolated-wave analysis; the square
+    lattice's pulse is farther than the tolerance."""
     check = run_strip(strip_scene("hexagonal", 160, 2, xi, 1e-5, row_spacing=ROW), 3.5e-4)
     p = check.parameters
     assert (p["columns"], p["spacing"], p["dx"]) == (320, pytest.approx(ROW / 2), pytest.approx(DX))
     assert check.error < ENGINE_TOLERANCE[xi]
-    if xi == 0.5:
-        square = square_on_hex(xi, 160, p["amplitude"], p["width"], check.t)
-        assert np.abs(check.measured - square).max() / p["amplitude"] > ENGINE_TOLERANCE[xi]
+    square = square_on_hex(xi, 160, p["amplitude"], p["width"], check.t)
+    assert np.abs(check.measured - square).max() / p["amplitude"] > ENGINE_TOLERANCE[xi]
