@@ -113,7 +113,9 @@ def square_on_hex(xi, nx, amplitude, width, t):
 # The engine check's tolerance at dt = 3.5e-4, in units of the amplitude A: twice the leapfrog's error there,
 # estimated from the runs alone as (4/3) max|v(dt) - v(dt/2)| (the error falls as dt^2): 9.39e-3 at xi = 1/2,
 # 8.40e-4 at xi = 1. The rest of the difference from the prediction (the Richardson-extrapolated run's, 6.5e-5
-# and 3.4e-5; nonlinear terms ~ A/c = 1e-5 relative, 1.8e-5 measured from A = 1e-4) is under 1 % of it.
+# and 3.4e-5) is under 1 % of it; it holds the nonlinear steepening, ~ (A/2c)(c t/w) = 9e-5 of A at A = 1e-5 c
+# (2e-5 measured from the runs at A = 1e-4). A must stay below 1.7e-3 c on this lattice with this kernel
+# (test_truncated_gaussian_cut_meets_a_hexagonal_shell).
 # docs/explanation/lattices.md, "The engine's check on the hexagonal lattice", has the command.
 ENGINE_TOLERANCE = {0.5: 2e-2, 1.0: 2e-3}
 
@@ -142,3 +144,29 @@ def test_engine_pulse_on_the_hexagonal_lattice_follows_its_prediction(xi):
     assert check.error < ENGINE_TOLERANCE[xi]
     square = square_on_hex(xi, 160, p["amplitude"], p["width"], check.t)
     assert np.abs(check.measured - square).max() / p["amplitude"] > ENGINE_TOLERANCE[xi]
+
+
+def test_truncated_gaussian_cut_meets_a_hexagonal_shell():
+    """At h = 1.2 dx the truncated Gaussian's cut, 3.1h = 3.72 dx, lies 6.5e-4 of itself inside the hexagonal
+    lattice's shell at 2 sqrt(3) a (six neighbours, at 30 and 90 degrees to the bonds and their mirror images),
+    where W and W' jump: a compression along x by more than 6.5e-4 / cos^2(30 deg) = 8.7e-4 brings four of
+    them into the kernel. A pulse of amplitude A compresses the lattice by A/(2c), hence the check's A < 1.7e-3 c."""
+    from spmrepro.kernels import get_kernel
+
+    _, r = get_lattice("hexagonal").vectors(4.0)
+    shell = np.linalg.norm(r, axis=1)
+    cut = get_kernel("truncated-gaussian").support * 1.2
+    outside = shell[shell > cut].min()
+    assert outside == pytest.approx(2 * S3 * (2 / S3) ** 0.5, rel=1e-12)
+    assert (outside - cut) / cut == pytest.approx(6.5e-4, abs=1e-5)
+    assert shell[shell <= cut].max() < 0.97 * cut
+
+
+@pytest.mark.slow  # ~5-15 s: twice 143 engine steps of 320 particles
+def test_a_pulse_that_pushes_the_shell_into_the_kernel_leaves_the_prediction():
+    """At A = 3e-3 (compression 1.5e-3 > 8.7e-4) the pulse leaves the linear prediction by 0.16 of A within
+    t = 0.05; with h = 1.19 dx, the cut 0.9 % inside the shell, it follows it (1.2e-3 of A)."""
+    at_shell = run_strip(strip_scene("hexagonal", 160, 2, 0.5, 3e-3, row_spacing=ROW, t_end=0.05), 3.5e-4)
+    clear = run_strip(strip_scene("hexagonal", 160, 2, 0.5, 3e-3, row_spacing=ROW, t_end=0.05, h_fact=1.19), 3.5e-4)
+    assert at_shell.error > 0.1
+    assert clear.error < ENGINE_TOLERANCE[0.5]

@@ -29,10 +29,10 @@ T_END = 0.6
 
 
 def strip_scene(lattice: str, columns: int, rows: int, xi: float, amplitude: float, row_spacing: float = 0.01,
-                t_end: float = T_END) -> dict:
+                t_end: float = T_END, h_fact: float = 1.2) -> dict:
     """The isolated wave's scene on a periodic strip of `rows` x `columns` particles of `lattice`, centred on 0."""
     height = rows * row_spacing * (math.sqrt(3.0) / 2.0 if lattice == "hexagonal" else 1.0)
-    return {"name": f"pulse-{lattice}", "kernel": "truncated-gaussian", "h_fact": 1.2, "variable_h": False,
+    return {"name": f"pulse-{lattice}", "kernel": "truncated-gaussian", "h_fact": h_fact, "variable_h": False,
             "box": {"lo": [-columns * row_spacing / 2, -height / 2], "hi": [columns * row_spacing / 2, height / 2]},
             "particles": {"lattice": [columns, rows], "lattice_kind": lattice},
             "physics": {"eos": {"kind": "isothermal", "sound_speed": 1.0}, "stress": "central", "xi": xi},
