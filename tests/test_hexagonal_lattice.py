@@ -160,6 +160,9 @@ def test_truncated_gaussian_cut_meets_a_hexagonal_shell():
     assert outside == pytest.approx(2 * S3 * (2 / S3) ** 0.5, rel=1e-12)
     assert (outside - cut) / cut == pytest.approx(6.5e-4, abs=1e-5)
     assert shell[shell <= cut].max() < 0.97 * cut
+    speed = {h: lattice_dispersion("hexagonal", "truncated-gaussian", h, 0.1, 1.0, [[1e-4, 0]]).slow.phase_velocity[0]
+             for h in (1.2007, 1.2009)}  # the linear solver sees the shell enter as a jump in h at 1.2008 dx
+    assert speed[1.2007] == pytest.approx(0.8944, abs=1e-4) and speed[1.2009] == pytest.approx(0.9442, abs=1e-4)
 
 
 @pytest.mark.slow  # ~5-15 s: twice 143 engine steps of 320 particles
