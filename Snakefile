@@ -22,6 +22,8 @@ include: "workflow/rules/linear.smk"
 # (common.smk), so it comes before the figure rule, rule `all` and the benchmark merge read them.
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/figures.smk"
+# The lattices beyond the square one: its data file joins the claims table's inputs (checks.smk).
+include: "workflow/rules/lattices.smk"
 include: "workflow/rules/checks.smk"
 # Every rule has a one-line `message:` (the console shows it instead of the rule's file lists).
 # Rule `all` writes no tracked file that a rebuild would change (timings go to the git-ignored
@@ -39,6 +41,8 @@ rule all:
         "all figures, the claims table and the reference check are up to date"
     input:
         FIGURE_FILES,
+        LATTICE_TABLES,
+        LATTICE_FIGURES,
         results_path("claims.md"),
         results_path("claims.json"),
         results_path("claims.html"),

@@ -156,6 +156,33 @@ convergence:              # the runs above at several resolutions: `snakemake --
     counts: [[280, 5], [560, 10], [840, 15], [1400, 25]]
   hydrostatic:            # mean spacing 0.08, 0.04 (the default above), 0.028, 0.02
     counts: [[50, 6], [100, 12], [140, 18], [200, 25]]
+lattices:                 # beyond the square lattice: docs/explanation/lattices.md, results/lattices.md
+  lattices:               # each lattice with its B0 directions: along a lattice axis / bond, and off it
+    square: [[1, 0], [1, 1]]
+    hexagonal: [[1, 0], [1, 1]]
+    sc: [[1, 0, 0], [1, 1, 1]]
+    bcc: [[1, 0, 0], [1, 1, 1]]
+    fcc: [[1, 0, 0], [1, 1, 1]]
+  kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]
+  h_over_dx: [1.0, 1.2, 1.5]
+  beta: [0.1, 0.01]
+  n_xi: 13                # xi = j/12: no node on (1 - beta)/2 = 0.45 or 0.495, where T0 b = 0 (docs)
+  n_zone: [36, 12]        # 36^2 and 12^3 points of the reciprocal cell
+  k_long: 1.0e-3          # as accuracy_cost.linear
+  n_theta: 86             # every degree of [0, theta_max]
+  n_phi: 12               # 3D: every 30 degrees about B0
+  theta_max: 85.0
+  xi_step: 0.1
+  maps:                   # the Fig 5, 6 analogues at Fig 5's parameters
+    lattices: [square, hexagonal, sc, bcc, fcc]
+    kernel: gaussian
+    h_over_dx: 1.2
+    beta: 0.1
+    xi: [1.0, 0.5]
+    n_grid: 200
+    theta: [0.0, 0.05]
+    k_min: 0.002
+    n_k: 400
 accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accuracy_cost`, not part of `all`
   linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
     kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]

@@ -20,6 +20,14 @@ simulate:                 # every experiment's physics, at CI resolution
   colliding_flows: {set: {particles.settled.count: [280, 5]}}
   hydrostatic: {set: {particles.settled.count: [100, 12], run.t_end: 3.0}}
   blast_wave: {set: {particles.lattice: [64, 64]}}
+lattices:                 # the lattice findings' code path at CI size
+  kernels: [truncated-gaussian, quintic]
+  h_over_dx: [1.2]
+  beta: [0.1]
+  n_zone: [12, 6]
+  n_theta: 18
+  n_phi: 4
+  maps: {n_grid: 30, n_k: 40}
 accuracy_cost:            # the atlas's code path at CI size
   linear: {kernels: [cubic, quintic], h_over_dx: [1.2], n_k: 12, n_theta: 18}
   probe: {kernels: [cubic, quintic], h_over_dx: [1.2], stress: [central], lattice: 16, steps: 3, repeats: 1}

@@ -80,6 +80,8 @@ PIPELINE_COMMANDS = {
     "claims": (_command(".checks.cli", "claims_command"), "Build the paper-claims table from the data files."),
     "analyse": (_command(".experiments.cli", "analyse_command"), "Reduce an experiment's snapshots to figure data."),
     "atlas": (_command(".atlas.cli", "atlas"), "The accuracy-cost atlas: errors, costs, table, figure."),
+    "lattices": (_command(".linear.findings_cli", "lattices"),
+                 "Beyond the square lattice: xi thresholds, instabilities, optimal xi, maps."),
     "convergence": (_command(".checks.convergence", "convergence_group"),
                     "The particle experiments' claims measures against resolution."),
 }

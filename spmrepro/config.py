@@ -14,6 +14,7 @@ import contextlib
 import copy
 import difflib
 import importlib.resources
+import json
 import os
 import re
 import secrets
@@ -282,6 +283,20 @@ def validate_job(spec: dict, name: str = "job") -> dict:
     sub["$defs"] = schema["$defs"]
     _validate(spec, sub, prefix=name)
     _check_ranges(spec, name)
+    return spec
+
+
+def section_spec(text: str, section: str) -> dict:
+    """A top-level config section passed as JSON (a rule's --spec), parsed and checked against its schema;
+    InputError naming --spec or the section's key otherwise."""
+    try:
+        spec = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise InputError(f"--spec: not valid JSON ({err.msg} at character {err.pos})") from None
+    schema = load_schema()
+    sub = dict(schema["properties"][section])
+    sub["$defs"] = schema["$defs"]
+    _validate(spec, sub, prefix=section)
     return spec
 
 

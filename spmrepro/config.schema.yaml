@@ -117,6 +117,47 @@ properties:
                 other: {description: "[kernel, h/dx]", type: array, minItems: 2, maxItems: 2}
                 mode: {enum: [slow, fast]}
                 region: {type: string}
+  lattices:
+    description: >
+      The linear analysis beyond the square lattice (workflow/rules/lattices.smk, spmrepro/linear/findings.py):
+      xi thresholds over each lattice's Brillouin zone and at its high-symmetry points, the instabilities no xi
+      cures, the optimal xi at long wavelengths, and the Fig 5, 6 analogues (results/lattices.md,
+      results/figures/lattices.png).
+    type: object
+    additionalProperties: false
+    required: [lattices, kernels, h_over_dx, beta, n_xi, n_zone, k_long, n_theta, n_phi, theta_max, xi_step, maps]
+    properties:
+      lattices:
+        description: "lattice name (spmrepro.linear.LATTICES) -> the B0 directions to analyse it with (2 or 3 components each)"
+        type: object
+        minProperties: 1
+        propertyNames: {enum: [square, hexagonal, sc, bcc, fcc]}
+        additionalProperties: {type: array, minItems: 1, items: {type: array, minItems: 2, maxItems: 3, items: {type: number}}}
+      kernels: {type: array, minItems: 1, items: {$ref: "#/$defs/kernel"}}
+      h_over_dx: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      beta: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      n_xi: {description: "nodes of the xi grid on [0, 1] the thresholds start from", type: integer, minimum: 3}
+      n_zone: {description: "zone sample points per reciprocal vector [2D, 3D] (n^d points)", type: array, minItems: 2, maxItems: 2, items: {type: integer, minimum: 2}}
+      k_long: {description: "the long-wavelength |k| of the optimal xi (units pi/dx)", type: number, exclusiveMinimum: 0, maximum: 1}
+      n_theta: {description: "angles from B0 in [0, theta_max] (2D: on each side)", $ref: "#/$defs/count"}
+      n_phi: {description: "3D: azimuths about B0", $ref: "#/$defs/count"}
+      theta_max: {description: "largest angle between k and B0 (degrees, < 90: the slow mode's exact speed vanishes at 90)", type: number, minimum: 0, exclusiveMaximum: 90}
+      xi_step: {description: "spacing of the xi grid the optimal xi is refined from", type: number, exclusiveMinimum: 0, maximum: 1}
+      maps:
+        description: The Fig 5 and Fig 6 analogues per lattice (B0 along x, the plane k_z = 0).
+        type: object
+        additionalProperties: false
+        required: [lattices, kernel, h_over_dx, beta, xi, n_grid, theta, k_min, n_k]
+        properties:
+          lattices: {type: array, minItems: 1, items: {enum: [square, hexagonal, sc, bcc, fcc]}}
+          kernel: {$ref: "#/$defs/kernel"}
+          h_over_dx: {$ref: "#/$defs/positive"}
+          beta: {$ref: "#/$defs/positive"}
+          xi: {type: array, minItems: 1, maxItems: 2, items: {$ref: "#/$defs/xi"}}
+          n_grid: {description: "map cells per side (n_grid + 1 nodes)", type: integer, minimum: 2}
+          theta: {description: "angles of Fig 6's lines from B0 (radians)", type: array, minItems: 1, items: {type: number}}
+          k_min: {type: number, exclusiveMinimum: 0}
+          n_k: {$ref: "#/$defs/count"}
   convergence:
     description: >
       The colliding flows and the hydrostatic test at several resolutions (workflow/rules/convergence.smk,

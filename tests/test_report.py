@@ -76,7 +76,7 @@ def test_report_of_a_fresh_clone_runs_nothing(report):
 def test_every_figure_with_its_caption(report):
     figures = report.categories["Figures"]["Other"]
     assert sorted(figures) == sorted([f"results/figures/{fig}.png" for fig in FIGURES]
-                                     + ["results/figures/accuracy_cost.png"])
+                                     + ["results/figures/accuracy_cost.png", "results/figures/lattices.png"])
     for fig in FIGURES:
         result = report.results[f"results/figures/{fig}.png"]
         assert data(result) == (ROOT / "results" / "figures" / f"{fig}.png").read_bytes()
@@ -91,6 +91,13 @@ def test_every_figure_with_its_caption(report):
         for claim in about:
             assert f"{claim['verdict']} {claim['id']} " in caption
             assert claim["ours"] in caption
+
+
+def test_lattices_figure_with_its_caption(report):
+    result = report.results["results/figures/lattices.png"]
+    assert data(result) == (ROOT / "results" / "figures" / "lattices.png").read_bytes()
+    caption = text(result["caption"])
+    assert caption.startswith("Beyond the paper's square lattice") and "results/lattices.md" in caption
 
 
 def test_accuracy_cost_figure_with_its_caption(report):

@@ -16,17 +16,9 @@ from .treatment import TREATMENTS
 
 
 def _spec(text) -> dict:
-    from ..config import _validate, load_schema
+    from ..config import section_spec
 
-    try:
-        spec = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise InputError(f"--spec: not valid JSON ({err.msg} at character {err.pos})") from None
-    schema = load_schema()
-    sub = dict(schema["properties"]["accuracy_cost"])
-    sub["$defs"] = schema["$defs"]
-    _validate(spec, sub, prefix="accuracy_cost")
-    return spec
+    return section_spec(text, "accuracy_cost")
 
 
 def _write_json(path, data) -> None:

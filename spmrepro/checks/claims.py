@@ -687,6 +687,110 @@ def variable_h_claims(bs, bs_v, st_v):
                     "at O((kh)^2): docs/explanation/linear-derivation.md, `python -m spmrepro.linear.variable_h`")]
 
 
+LATTICE_SECTION = "3.1.1 / eq 26, other lattices"
+LATTICE_XTOL = 1e-9  # the lattices job's bisection tolerance in xi (spmrepro.linear.findings.XTOL)
+LATTICE_SWING = 1e-2  # (c/dx)^2: a change of omega^2 over xi in [0, 1] above which 64 ulp of |A| moves a root < 1e-9
+
+
+def lattice_claims(lat):
+    """Rows from the lattices job (spmrepro/linear/findings.py, docs/explanation/lattices.md): eq 26 at the
+    other lattices' zone points, against (1 - beta)/2; the whole zone, the instabilities no xi cures and
+    the optimal xi as findings."""
+    rows = []
+    names = [str(n) for n in lat["lattice"]]
+    lattices = list(dict.fromkeys(names))
+    n = len(names)
+    sine_free_pd = (lat["point_sine_free"] == 1) & (lat["point_psi_negative"] == 0)
+    swing = np.abs(lat["point_omega2_one"] - lat["point_omega2_xi0"])
+    eq26 = sine_free_pd & (swing >= LATTICE_SWING)
+    faint = sine_free_pd & ~eq26
+    dev = np.abs(lat["point_raise_xi"] - (1 - lat["point_beta"]) / 2)
+    other = (lat["point_sine_free"] == 1) & (lat["point_psi_negative"] > 0)
+    values = {"dev": float(dev[eq26].max()) if eq26.any() else np.inf, "n": int(eq26.sum()), "n_all": n,
+              "n_other": int(other.sum()), "tol": 2 * LATTICE_XTOL, "n_lattices": len(lattices),
+              "n_faint": int(faint.sum()), "dev_faint": float(dev[faint].max()) if faint.any() else 0.0,
+              "swing": LATTICE_SWING, "one": 1}
+    rows.append(row("lattices-eq26-points", LATTICE_SECTION,
+                    "Eq 26's threshold xi_min = (1 - beta)/2, derived where the sine sums vanish (k = (pi/dx, 0) on "
+                    "the square lattice), is the threshold at the sine-free high-symmetry points of the hexagonal, sc, "
+                    "bcc and fcc lattices too, with the field along a lattice axis and off it",
+                    "(1 - beta)/2 (square lattice)",
+                    "max |xi_min - ({one:g} - beta)/2| = {dev:.1e} at the {n:g} sine-free zone points with Psi positive "
+                    "definite and omega^2 changing by at least {swing:g} (c/dx)^2 over xi, of {n_all:g} configurations "
+                    "(lattice, field, kernel, h, beta) on {n_lattices:g} lattices; {dev_faint:.1e} at the {n_faint:g} "
+                    "with a smaller change; at {n_other:g} sine-free points Psi has a negative eigenvalue, and as "
+                    "many modes stay unstable at every xi above ({one:g} - beta)/2", values, "{tol:.0e}",
+                    eq26.any() and values["dev"] <= 2 * LATTICE_XTOL,
+                    "the bisection's tolerance (twice its bracket); there A = 2 T0 Psi, and -T0 is positive definite "
+                    "exactly above (1 - beta)/2 (Sylvester's law of inertia: docs/explanation/lattices.md). Where omega^2 "
+                    "changes by less than {swing:g} (c/dx)^2 the solver's stability tolerance (64 ulp of |A|, at most "
+                    "about 1e-12 here) shifts the threshold by more than the bisection's bracket, so those are reported, "
+                    "not judged"))
+
+    window = np.isfinite(lat["window_lo"])
+    parts, values = [], {"n_all": n, "n_win": int(window.sum())}
+    for name in lattices:
+        sel = np.array([x == name for x in names])
+        fw, fz, fn = key(name, "win"), key(name, "zone"), key(name, "n")
+        zone = lat["xi_min_zone"][sel & window]
+        values.update({fw: int((window & sel).sum()), fn: int(sel.sum()), fz: float(zone.max()) if zone.size else 0.0})
+        parts.append(f"{name} {{{fw}:g}} of {{{fn}:g}}" + (f" (xi_min up to {{{fz}:.4f}})" if zone.size else ""))
+    lower = lat["lower_xi"]
+    values["lower"] = float(np.nanmin(lower)) if np.isfinite(lower).any() else 1.0
+    values["n_lower"] = int(np.isfinite(lower).sum())
+    values["n_above_half"] = int((lat["xi_min_zone"] > 0.5).sum())
+    values["half"] = 0.5
+    rows.append(finding("lattices-xi-min-zone", LATTICE_SECTION,
+                        "Eq 26 is the stability of one wavevector; over the whole first Brillouin zone of each lattice "
+                        "the paper says nothing", "not stated",
+                        "a stable window (no instability that some xi cures, anywhere in the zone sample) exists for "
+                        "{n_win:g} of {n_all:g} configurations: " + "; ".join(parts) + ". In {n_lower:g} a curable "
+                        "instability sets in above a lower xi instead (from xi = {lower:.4f}): then no xi is stable. Raising xi "
+                        "cures every curable instability only above xi = {half:g} in {n_above_half:g}",
+                        values, "a finding: results/lattices.md; zone sample and bisection in docs/explanation/lattices.md"))
+
+    g_half = lat["incurable_growth_half"]
+    parts, values = [], {"n_all": n, "n_inc": int((lat["incurable_fraction"] > 0).sum())}
+    for name in lattices:
+        sel = np.array([x == name for x in names])
+        j = int(np.argmax(np.where(sel, g_half, -1.0)))
+        fg, fh, fb = key(name, "growth"), key(name, "h"), key(name, "beta")
+        values.update({fg: float(g_half[j]), fh: float(lat["h_over_dx"][j]), fb: float(lat["beta"][j])})
+        kernel = SHORT.get(str(lat["kernel"][j]), str(lat["kernel"][j]))
+        where = str(lat["incurable_where"][j]).strip("()").replace(", ", " ")
+        where = "" if any(c.isdigit() for c in where) else f" at {where}"
+        parts.append(f"{name} {{{fg}:.3f}} ({kernel}, h = {{{fh}:g}} dx, beta = {{{fb}:g}}{where})"
+                     if g_half[j] > 0 else f"{name} none")
+    values["half"] = 0.5
+    rows.append(finding("lattices-incurable", LATTICE_SECTION,
+                        "Instabilities that no xi in [0, 1] cures (omega^2 < 0 at every xi): the paper names none",
+                        "not stated",
+                        "present in {n_inc:g} of {n_all:g} configurations; the fastest growth sqrt(-omega^2) at "
+                        "xi = {half:g} per lattice, in c/dx: " + "; ".join(parts), values,
+                        "a finding: transverse modes at the zone boundary whose omega^2 does not depend on xi; "
+                        "results/lattices.md lists every configuration and zone point"))
+
+    opt, lo = lat["xi_opt"], lat["xi_lo"]
+    ok = np.isfinite(opt)
+    at_lo = ok & (opt - lo <= 1e-4)
+    half_bad = ~np.isfinite(lat["error_half"]) & (lo <= 0.5)
+    values = {"n_all": n, "n_ok": int(ok.sum()), "n_at": int(at_lo.sum()),
+              "above": float(np.max(opt[ok] - lo[ok])) if ok.any() else 0.0,
+              "err": 100 * float(np.median(lat["error_opt"][ok])) if ok.any() else 0.0,
+              "n_1pc": int((lat["error_opt"][ok] < 0.01).sum()),
+              "n_half_bad": int(half_bad.sum()), "half": 0.5, "tol": 1e-4}
+    rows.append(finding("lattices-optimal-xi", "4.1.2 / other lattices",
+                        "The best choice for xi is 1/2 (long wavelengths, square lattice); on the other lattices and "
+                        "with the field off the axes the paper says nothing", "not stated",
+                        "the xi with the smallest worst slow-mode error at long wavelengths exists in {n_ok:g} of "
+                        "{n_all:g} configurations and lies within {tol:.0e} of its lower end xi_lo (the zone points' "
+                        "threshold) in {n_at:g} of them (at most {above:.4f} above it); its worst error: median "
+                        "{err:.2f} %, below one percent in {n_1pc:g}. At xi = {half:g} the slow mode is unstable at long wavelengths in {n_half_bad:g}",
+                        values, "a finding: at xi_lo the stress T0 has no component along B0, so the long-wave lattice "
+                        "error of the first term of eq 20 vanishes along B0; results/lattices.md"))
+    return rows
+
+
 def errata_rows():
     from ..linear.errata import ERRATA
 
@@ -704,7 +808,8 @@ def build_claims(scans: dict) -> list[dict]:
     return (stability_claims(s["stability"]) + fast_mode_claims(s["angle_xi1"], s["angle_xi_half"])
             + slow_mode_claims(s["angle_xi1"], s["angle_xi_half"]) + map_claims(s["map_standard"], s["map_morris"], s["lines"])
             + line_claims(s["lines"]) + beta_claims(s["beta_scan"])
-            + variable_h_claims(s["beta_scan"], s["beta_scan_variable_h"], s["stability_variable_h"]) + errata_rows())
+            + variable_h_claims(s["beta_scan"], s["beta_scan_variable_h"], s["stability_variable_h"])
+            + (lattice_claims(s["lattices"]) if "lattices" in s else []) + errata_rows())
 
 
 def summary(rows) -> dict:

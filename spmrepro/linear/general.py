@@ -141,6 +141,11 @@ def validate_lattice_parameters(lattice, kernel, h_over_dx, beta, xi, k, formula
         raise InputError("k: must be finite")
 
 
+def stability_tolerance(a) -> np.ndarray:
+    """64 ulp of the matrix's scale sum |A_ij| (..., ): omega^2 is real and not negative to within it."""
+    return 64 * np.finfo(float).eps * np.abs(a).sum(axis=(-1, -2))
+
+
 def _alfven_axis(k_hat, b_hat):
     """e_A = b_hat x k_hat / |.|; for k along B0, b_hat x e_j with e_j the axis least aligned with b_hat."""
     cross = np.cross(b_hat, k_hat)
@@ -162,11 +167,21 @@ def lattice_dispersion(lattice, kernel, h_over_dx, beta, xi, k, field=None, form
     """
     lat: Lattice = get_lattice(lattice)
     validate_lattice_parameters(lat, kernel, h_over_dx, beta, xi, k, formulation, norm, h_mode, xi_form)
-    d = lat.dim
-    b_hat = field_direction(field, d)
+    b_hat = field_direction(field, lat.dim)
     k = np.asarray(k, dtype=float)
     sums, grad_h = bravais_sums(lat, kernel, h_over_dx, k, norm=norm, grad_h=h_mode == "variable")
-    a = lattice_matrix(sums, b_hat, beta, xi, formulation, grad_h=grad_h, xi_form=xi_form)
+    params = dict(lattice=lat.name, kernel=kernel, h_over_dx=float(h_over_dx), beta=float(beta), xi=float(xi),
+                  formulation=formulation, norm=norm, h_mode=h_mode, xi_form=xi_form)
+    return dispersion_from_sums(lat.name, k, sums, grad_h, b_hat, params)
+
+
+def dispersion_from_sums(lattice_name, k, sums, grad_h, b_hat, params) -> LatticeDispersion:
+    """Eq 19 from lattice sums already computed at k (`bravais.bravais_sums`): the matrix of
+    `lattice_matrix` with params' beta, xi, formulation, xi_form, its eigen-solve and the modes. The sums
+    depend on the lattice, kernel and h only, so a scan over beta, xi or the field direction reuses them."""
+    beta, xi = params["beta"], params["xi"]
+    d = k.shape[-1]
+    a = lattice_matrix(sums, b_hat, beta, xi, params["formulation"], grad_h=grad_h, xi_form=params["xi_form"])
 
     lam, vecs = np.linalg.eig(-a)
     lam = lam.astype(complex)
@@ -182,8 +197,7 @@ def lattice_dispersion(lattice, kernel, h_over_dx, beta, xi, k, field=None, form
     cos_theta = np.where(origin, 1.0, np.einsum("...i,i->...", k_hat, b_hat))
     fast_exact, slow_exact = _exact_from_cos2(beta, cos_theta ** 2)
     k_phys = math.pi * np.where(origin, np.nan, k_abs)
-    scale = np.abs(a).sum(axis=(-1, -2))
-    tolerance = 64 * np.finfo(float).eps * scale
+    tolerance = stability_tolerance(a)
 
     along = np.abs(np.einsum("...i,...ji->...j", k_hat, vecs))  # |k_hat . e| per branch (unit e)
     branch = np.broadcast_to(np.arange(d), lam.shape)
@@ -212,7 +226,5 @@ def lattice_dispersion(lattice, kernel, h_over_dx, beta, xi, k, field=None, form
         proj = np.take_along_axis(along, pick[..., None], -1)[..., 0]
         modes[name] = Mode(omega2=omega2.real, phase_velocity=vel, exact_phase_velocity=np.array(ex), ratio=ratio,
                            stable=stable, compressible=(proj ** 2 >= 0.5) & ~origin, eigenvector=v)
-    params = dict(lattice=lat.name, kernel=kernel, h_over_dx=float(h_over_dx), beta=float(beta), xi=float(xi),
-                  formulation=formulation, norm=norm, h_mode=h_mode, xi_form=xi_form)
-    return LatticeDispersion(lattice=lat.name, k=k, k_abs=k_abs, cos_theta=cos_theta, field=b_hat, modes=modes,
+    return LatticeDispersion(lattice=lattice_name, k=k, k_abs=k_abs, cos_theta=cos_theta, field=b_hat, modes=modes,
                              omega2=lam.real, A=a, parameters=params)

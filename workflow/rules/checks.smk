@@ -5,7 +5,7 @@
 
 rule claims:
     input:
-        data=[data_file(job) for job in LINEAR_JOBS + EXPERIMENTS],
+        data=[data_file(job) for job in LINEAR_JOBS + EXPERIMENTS] + LATTICE_DATA,
         code=CLAIMS_CODE + EXPERIMENT_CODE,
     output:
         md=results_path("claims.md"),
