@@ -138,10 +138,10 @@ def test_benchmarks_are_merged_and_the_cost_table_is_written_on_request(quick_ru
     workdir, _, _ = quick_run
     merged = workdir / QUICK_RESULTS / "benchmarks" / "all.tsv"
     lines = merged.read_text().splitlines()
-    assert lines[0].split("\t") == ["rule", "wildcards", "wall_s", "max_rss_mb"]
+    assert lines[0].split("\t") == ["rule", "wildcards", "wall_s", "max_rss_mb", "cpu_s"]
     rules = {line.split("\t")[0] for line in lines[1:]}
     assert {"linear_scan", "figure", "claims", "reference_check", "TOTAL"} <= rules
-    assert all(float(line.split("\t")[2]) >= 0 for line in lines[1:])
+    assert all(float(line.split("\t")[2]) >= 0 and float(line.split("\t")[4]) >= 0 for line in lines[1:])
     table = workdir / QUICK_RESULTS / "benchmarks.tsv"
     assert not table.exists()
     snakemake(workdir, "cost_table", *QUICK)

@@ -277,15 +277,18 @@ def experiment_snapshots(wildcards):
 
 
 def measured_costs(table_path):
-    """{(rule, wildcards): (wall seconds, peak MB)} of the cost table's measured jobs ({} without one)."""
+    """{(rule, wildcards): (wall seconds, peak MB, CPU seconds)} of the cost table's measured jobs ({} without
+    one); CPU seconds are the wall time where the table has no cpu_s column."""
     table = {}
     if Path(table_path).is_file():
         with open(table_path) as handle:
-            next(handle)
+            columns = next(handle).rstrip("\n").split("\t")
             for line in handle:
-                rule_name, wildcards, wall, rss = line.rstrip("\n").split("\t")[:4]
-                if rss != "NA":
-                    table[(rule_name, wildcards)] = (float(wall), float(rss))
+                row = dict(zip(columns, line.rstrip("\n").split("\t")))
+                if row["max_rss_mb"] != "NA":
+                    wall = float(row["wall_s"])
+                    table[(row["rule"], row["wildcards"])] = (wall, float(row["max_rss_mb"]),
+                                                              float(row.get("cpu_s", wall)))
     return table
 
 
@@ -294,7 +297,7 @@ def _cost(rule_name, experiment, key):
     if exact:
         return exact
     same = [v for (r, w), v in MEASURED.items() if r == rule_name and w.split(".")[0] == experiment]
-    return (max(v[0] for v in same), max(v[1] for v in same)) if same else None
+    return tuple(max(column) for column in zip(*same)) if same else None
 
 
 def measured_mem_mb(rule_name):
