@@ -156,6 +156,14 @@ convergence:              # the runs above at several resolutions: `snakemake --
     counts: [[280, 5], [560, 10], [840, 15], [1400, 25]]
   hydrostatic:            # mean spacing 0.08, 0.04 (the default above), 0.028, 0.02
     counts: [[50, 6], [100, 12], [140, 18], [200, 25]]
+density_tolerance:        # the variable-h runs above at several h-iteration tolerances: `snakemake --cores 2 density_tolerance`, not part of `all`
+  isolated_wave:          # Fig 8's variable-h runs (with constant h the iteration does not run); to 1e-7: the xi = 1
+    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]   # train's front moves until 1e-6 (docs/how-to/convergence.md)
+    sweep: {xi: [1.0, 0.5], kernel: [truncated-gaussian, cubic, quintic], variable_h: [true]}
+  colliding_flows:
+    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
+  hydrostatic:
+    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
 accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accuracy_cost`, not part of `all`
   linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
     kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]
@@ -189,6 +197,14 @@ accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accura
       - {kernel: [cubic, quintic, wendland-c4], h_over_dx: [1.0, 1.5], xi: [0.5], stress: [central], beta: [0.1]}
       - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [0.5], stress: [artificial, artificial-switch, riemann], beta: [0.1]}
       - {kernel: [truncated-gaussian, quintic], h_over_dx: [1.2], xi: [1.0, 0.5], stress: [central], beta: [0.01]}
+  density_tolerance:      # the h iteration's tolerance with variable h: the probe's cost and the pulse's E at each
+    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
+    kernel: truncated-gaussian
+    h_over_dx: 1.2
+    xi: 0.5
+    stress: central
+    beta: 0.1
+    columns: 160
   report:
     threshold: 0.01       # 1 % phase error (and pulse E)
     comparisons:

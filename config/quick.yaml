@@ -27,9 +27,14 @@ accuracy_cost:            # the atlas's code path at CI size
     columns: [25, 50, 100]
     configurations:
       - {kernel: [quintic], h_over_dx: [1.2], xi: [0.5], stress: [central], beta: [0.1]}
+  density_tolerance: {tolerances: [1.0e-2, 1.0e-4, 1.0e-6], kernel: quintic, columns: 50}
   report:
     comparisons:
       - {beta: 0.01, xi: 1.0, base: [cubic, 1.2], other: [quintic, 1.2]}
 convergence:              # the study's code path at CI size: three tiny resolutions, one run each
   colliding_flows: {counts: [[140, 3], [168, 3], [224, 4]], sweep: {xi: [1.0], beta: [0.1]}}
   hydrostatic: {counts: [[25, 3], [38, 5], [50, 6]], sweep: {xi: [1.0], beta: [0.1]}}
+density_tolerance:        # the study's code path at CI size: three tolerances, one run each
+  isolated_wave: {tolerances: [1.0e-2, 1.0e-3, 1.0e-4], sweep: {xi: [0.5], kernel: [cubic], variable_h: [true]}}
+  colliding_flows: {tolerances: [1.0e-2, 1.0e-3, 1.0e-4], sweep: {xi: [1.0], beta: [0.1]}}
+  hydrostatic: {tolerances: [1.0e-2, 1.0e-3, 1.0e-4], sweep: {xi: [1.0], beta: [0.1]}}

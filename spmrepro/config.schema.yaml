@@ -97,6 +97,21 @@ properties:
                 xi: {type: array, minItems: 1, items: {$ref: "#/$defs/xi"}}
                 stress: {type: array, minItems: 1, items: {$ref: "#/$defs/stress"}}
                 beta: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      density_tolerance:
+        description: >
+          The density-tolerance axis: one pulse configuration with variable h at one resolution, run and probed
+          (on the probe's scene, lattice, steps and repeats) at each physics.density_tolerance listed.
+        type: object
+        additionalProperties: false
+        required: [tolerances, kernel, h_over_dx, xi, stress, beta, columns]
+        properties:
+          tolerances: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
+          kernel: {$ref: "#/$defs/kernel"}
+          h_over_dx: {$ref: "#/$defs/positive"}
+          xi: {$ref: "#/$defs/xi"}
+          stress: {$ref: "#/$defs/stress"}
+          beta: {$ref: "#/$defs/positive"}
+          columns: {description: "lattice columns N of the pulse runs", type: integer, minimum: 4}
       report:
         type: object
         additionalProperties: false
@@ -128,6 +143,18 @@ properties:
     properties:
       colliding_flows: {$ref: "#/$defs/resolutions"}
       hydrostatic: {$ref: "#/$defs/resolutions"}
+  density_tolerance:
+    description: >
+      The variable-h particle experiments at several h-iteration tolerances (workflow/rules/convergence.smk,
+      spmrepro/checks/convergence.py): each experiment's runs of `simulate` (its scene, overrides, sweep,
+      settled particles) once per physics.density_tolerance listed, their claims measures against the
+      tolerance, and the loosest tolerance they justify.
+    type: object
+    additionalProperties: false
+    properties:
+      isolated_wave: {$ref: "#/$defs/tolerances"}
+      colliding_flows: {$ref: "#/$defs/tolerances"}
+      hydrostatic: {$ref: "#/$defs/tolerances"}
   linear:
     type: object
     additionalProperties: false
@@ -330,6 +357,19 @@ $defs:
         items: {type: array, minItems: 2, maxItems: 2, items: {type: integer, minimum: 1}}
       sweep:
         description: "the runs at each resolution (default: the experiment's sweep under simulate)"
+        $ref: "#/$defs/experiment/properties/sweep"
+  tolerances:
+    type: object
+    additionalProperties: false
+    required: [tolerances]
+    properties:
+      tolerances:
+        description: "the physics.density_tolerance of each level"
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      sweep:
+        description: "the runs at each tolerance (default: the experiment's sweep under simulate)"
         $ref: "#/$defs/experiment/properties/sweep"
   experiment:
     type: object

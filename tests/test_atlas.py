@@ -6,11 +6,12 @@ import subprocess
 
 import numpy as np
 import pytest
+import yaml
 from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, quick_target, snakemake, snapshot
 
 from spmrepro.atlas.linear import lattice_neighbours, worst_errors
 from spmrepro.atlas.pareto import pareto_front
-from spmrepro.atlas.pulse import convergence_order, pulse_runs, relative_l1, run_overrides
+from spmrepro.atlas.pulse import convergence_order, pulse_runs, relative_l1, run_overrides, tolerance_axis_runs
 from spmrepro.atlas.report import BEGIN, END, comparison_sentence, pulse_lines, recommendation_table
 from spmrepro.atlas.treatment import TREATMENTS, overrides, treatment
 from spmrepro.config import load_schema
@@ -82,6 +83,33 @@ def test_pulse_runs_are_the_product_times_the_resolutions():
     assert "particles.lattice=[200, 4]" in sets and "box.hi=[1.0, 0.02]" in sets
     # 3 x t_end c_f / (0.3 h): c_f = sqrt(21) at beta = 0.1, h = 1.2 dx = 0.012
     assert f"run.max_steps={math.ceil(3 * 0.4 * math.sqrt(21) / (0.3 * 1.2 * 0.01))}" in sets
+
+
+def test_the_tolerance_axis_runs_one_configuration_with_variable_h_at_each_tolerance():
+    from spmrepro.sim.scene import apply_overrides, build_scene, read_scene_yaml
+
+    atlas = {"pulse": PULSE, "density_tolerance": {"tolerances": [1e-2, 1e-6], "kernel": "quintic", "h_over_dx": 1.2,
+                                                   "xi": 0.5, "stress": "central", "beta": 0.1, "columns": 50}}
+    runs = tolerance_axis_runs(atlas)
+    assert sorted(runs) == ["quintic_h1.2_xi0.5_central_beta0.1_n50_variable-h_tol0.01",
+                            "quintic_h1.2_xi0.5_central_beta0.1_n50_variable-h_tol1e-06"]
+    assert tolerance_axis_runs({"pulse": PULSE}) == {}
+    sets = run_overrides(PULSE, runs["quintic_h1.2_xi0.5_central_beta0.1_n50_variable-h_tol1e-06"])
+    scene = build_scene(apply_overrides(read_scene_yaml("config/scenes/isolated-wave.yaml"), sets))
+    assert scene.physics.variable_h and scene.physics.density_tolerance == 1e-6
+    # the constant-h runs' assignments are those they always had
+    assert not any("variable_h" in a or "density_tolerance" in a for a in run_overrides(PULSE, next(iter(pulse_runs(PULSE).values()))))
+
+
+def test_a_table_without_tolerance_rows_draws_the_committed_figure(tmp_path):
+    """The density-tolerance axis adds a row to the figure only when the table has tolerance rows: the committed
+    table, which has none, still draws the committed figure, byte for byte."""
+    from spmrepro.atlas.figure import draw
+    from spmrepro.atlas.table import read_table
+
+    out = tmp_path / "accuracy_cost.png"
+    draw(read_table("results/accuracy_cost.csv"), [str(out)], 0.01)
+    assert out.read_bytes() == open("results/figures/accuracy_cost.png", "rb").read()
 
 
 def test_each_stress_label_sets_its_scene_and_reads_back_from_the_built_scene():
@@ -191,10 +219,19 @@ def test_quick_atlas_measures_every_part(atlas_run):
     with open(results / "accuracy_cost.csv") as handle:
         rows = list(csv.DictReader(handle))
     parts = {r["part"] for r in rows}
-    assert parts == {"linear", "pulse", "order"}
+    assert parts == {"linear", "pulse", "order", "tolerance"}
     linear = [r for r in rows if r["part"] == "linear"]
     assert all(float(r["seconds_per_particle_step"]) > 0 for r in linear)
     assert all((r["value"] == "") == (r["unstable"] == "true") for r in linear)
+    quick = yaml.safe_load((workdir / "config" / "quick.yaml").read_text())["accuracy_cost"]["density_tolerance"]
+    tolerance = [r for r in rows if r["part"] == "tolerance"]
+    for measure in ("probe_cost", "l1_relative"):
+        mine = sorted((r for r in tolerance if r["measure"] == measure), key=lambda r: float(r["density_tolerance"]))
+        assert [float(r["density_tolerance"]) for r in mine] == sorted(quick["tolerances"])
+        assert all(r["kernel"] == quick["kernel"] and float(r["seconds_per_particle_step"]) > 0 for r in mine)
+        evaluations = [float(r["density_iterations"]) for r in mine]
+        assert evaluations[0] >= evaluations[-1] >= 1      # a tighter tolerance takes at least as many
+    assert all(float(r["value"]) > 0 for r in tolerance)
     pulses = [r for r in rows if r["part"] == "pulse"]
     assert len(pulses) == 3 and all(float(r["wall_seconds"]) > 0 and float(r["max_rss_mb"]) > 0 for r in pulses)
     errors = [float(r["value"]) for r in sorted(pulses, key=lambda r: int(r["columns"]))]
@@ -202,6 +239,7 @@ def test_quick_atlas_measures_every_part(atlas_run):
     assert (results / "figures" / "accuracy_cost.png").stat().st_size > 0
     text = (results / "accuracy_cost.md").read_text()
     assert text.startswith(BEGIN) and END in text
+    assert "**Density tolerance**" in text and all(f"| {t:g} |" in text for t in quick["tolerances"])
 
 
 def test_quick_atlas_leaves_committed_files_and_reruns_nothing(atlas_run):

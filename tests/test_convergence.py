@@ -9,7 +9,7 @@ import pytest
 import yaml
 from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, quick_target, run, snakemake, snapshot
 
-from spmrepro.checks.convergence import default_resolution
+from spmrepro.checks.convergence import default_level, default_resolution
 from spmrepro.experiments.snapshot import Snapshot, measures_array, momentum_injected
 from spmrepro.linear.scans import save_scan
 
@@ -85,13 +85,20 @@ def test_quick_convergence_leaves_committed_files_and_reruns_nothing(convergence
     assert "Nothing to be done" in snakemake(workdir, "-n", *QUICK, "--", "convergence")
 
 
-def test_a_bad_count_is_one_line(tmp_path):
+@pytest.mark.parametrize("target, bad, words", [
+    ("convergence", "convergence: {hydrostatic: {counts: [[100, 0], [200, 25]]}}\n", "convergence.hydrostatic.counts"),
+    ("density_tolerance", "density_tolerance: {hydrostatic: {tolerances: [1.0e-3, 2.0]}}\n",
+     "density_tolerance.hydrostatic.tolerances"),
+    ("density_tolerance", "density_tolerance: {isolated_wave: {tolerances: [1.0e-3, 1.0e-4], sweep: {variable_h: [false]}}}\n",
+     "density_tolerance.isolated_wave"),
+])
+def test_a_bad_study_config_is_one_line(tmp_path, target, bad, words):
     workdir = copy_workflow(tmp_path)
-    (workdir / "bad.yaml").write_text("convergence: {hydrostatic: {counts: [[100, 0], [200, 25]]}}\n")
-    proc = run(workdir, sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--configfile", "bad.yaml", "--", "convergence")
+    (workdir / "bad.yaml").write_text(bad)
+    proc = run(workdir, sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--configfile", "bad.yaml", "--", target)
     assert proc.returncode != 0
     lines = [line for line in (proc.stdout + proc.stderr).splitlines() if line.startswith("spmrepro: error:")]
-    assert len(lines) == 1 and "convergence.hydrostatic.counts" in lines[0], proc.stdout + proc.stderr
+    assert len(lines) == 1 and words in lines[0], proc.stdout + proc.stderr
 
 
 def _hydrostatic_file(path, count, centre):
@@ -119,3 +126,55 @@ def test_table_from_data_files_and_bad_inputs_are_one_line(tmp_path):
         assert proc.returncode == 2 and proc.stderr.startswith("spmrepro: error:") and words in proc.stderr
         assert len(proc.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "d.json").exists() and not (tmp_path / "n.json").exists()
+
+
+def test_the_density_tolerance_axis_picks_the_loosest_within_the_tightests_tolerance():
+    rows = [{"experiment": "e", "measure": "a", "run": "r", "density_tolerance": tol, "value": v, "tolerance": 0.1,
+             "in_rule": True} for tol, v in {1e-6: 1.0, 1e-5: 1.0, 1e-4: 1.05, 1e-3: 1.3, 1e-2: 1.05}.items()]
+    assert default_level(rows, "density_tolerance") == {"e": 1e-4}    # 1e-2 agrees by chance past 1e-3
+    assert [r["within"] for r in sorted(rows, key=lambda r: r["density_tolerance"])] == [True, True, True, False, True]
+
+
+@pytest.fixture(scope="module")
+def tolerance_run(tmp_path_factory):
+    return quick_target(tmp_path_factory, "density_tolerance", "density_tolerance")
+
+
+def test_quick_density_tolerance_runs_every_tolerance_and_states_the_default(tolerance_run):
+    workdir, _, _ = tolerance_run
+    results = workdir / QUICK_RESULTS
+    table = json.loads((results / "density_tolerance.json").read_text())
+    assert table["axis"] == "density_tolerance"
+    quick = yaml.safe_load((workdir / "config" / "quick.yaml").read_text())["density_tolerance"]
+    assert set(quick) == {"isolated_wave", "colliding_flows", "hydrostatic"}
+    for experiment, spec in quick.items():
+        mine = [r for r in table["rows"] if r["experiment"] == experiment]
+        assert sorted({r["density_tolerance"] for r in mine}) == sorted(spec["tolerances"])
+        assert len({r["mean_spacing"] for r in mine}) == 1          # one resolution: the tolerance alone varies
+        default = table["default"][experiment]
+        assert default["density_tolerance"] in spec["tolerances"]
+        assert default_level([dict(r) for r in mine], "density_tolerance") == {experiment: default["density_tolerance"]}
+        # each level's run ran with its tolerance, and a tighter tolerance takes at least as many evaluations
+        evaluations = {}
+        for tol in spec["tolerances"]:
+            run_dirs = list((results / "density_tolerance" / experiment / f"tol{tol:g}").glob("*/summary.json"))
+            assert len(run_dirs) == 1
+            summary = json.loads(run_dirs[0].read_text())
+            assert summary["scene"]["physics"]["density_tolerance"] == tol and summary["scene"]["variable_h"]
+            history = np.load(run_dirs[0].parent / "snapshot.npz")["history_density_iterations"]
+            evaluations[tol] = history[1:].mean()
+        tols = sorted(evaluations)
+        assert evaluations[tols[0]] >= evaluations[tols[-1]] >= 1
+        assert evaluations[tols[0]] > 1 or experiment == "isolated_wave", evaluations
+    pulse = {r["measure"] for r in table["rows"] if r["experiment"] == "isolated_wave"}
+    assert pulse == {"peak position", "peak height", "width", "peak vs linear"}
+    assert (results / "figures" / "density_tolerance.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_quick_density_tolerance_starts_from_the_default_runs_particles_and_reruns_nothing(tolerance_run):
+    workdir, log, before = tolerance_run
+    assert snapshot(workdir) == before
+    settled = sorted(p.relative_to(workdir / QUICK_RESULTS).as_posix()
+                     for p in (workdir / QUICK_RESULTS).rglob("settled-*.npz"))
+    assert settled == ["sim/colliding_flows/settled-truncated-gaussian.npz", "sim/hydrostatic/settled-truncated-gaussian.npz"]
+    assert "Nothing to be done" in snakemake(workdir, "-n", *QUICK, "--", "density_tolerance")

@@ -129,3 +129,14 @@ def test_the_workflow_reads_no_scene_file_itself():
         assert "yaml.safe_load" not in text and "truncated-gaussian" not in text, smk.name
         # declarative rule files: no function beside a rule (`snakemake --lint`)
         assert not ("\nrule " in text and "\ndef " in text), smk.name
+
+
+def test_the_density_tolerance_is_a_scene_key_the_engine_gets():
+    from spmrepro.sim.engine import Physics
+
+    cfg = read_scene_yaml(str(ROOT / "config" / "scenes" / "isolated-wave.yaml"))
+    assert build_scene(cfg).physics.density_tolerance == Physics().density_tolerance == 1e-4
+    tight = build_scene(apply_overrides(cfg, ["physics.density_tolerance=1e-7"]))
+    assert tight.physics.density_tolerance == 1e-7
+    with pytest.raises(InputError, match="physics.density_tolerance"):
+        resolve_scene(apply_overrides(cfg, ["physics.density_tolerance=0"]))

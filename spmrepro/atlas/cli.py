@@ -74,22 +74,43 @@ def probe_command(spec, stress, output):
     click.echo(f"wrote {output}", err=True)
 
 
+@atlas.command("probe-tolerance", short_help="The engine's measured cost at every density tolerance (variable h).")
+@_spec_option
+@_output_option
+def probe_tolerance_command(spec, output):
+    """Measured seconds per particle-step and density evaluations of accuracy_cost.density_tolerance's
+    configuration with variable h at each of its tolerances (1 thread)."""
+    import numba
+
+    from .probe import tolerance_probe_rows
+
+    atlas_spec = _spec(spec)
+    if "density_tolerance" not in atlas_spec:
+        raise InputError("--spec: has no density_tolerance section (accuracy_cost.density_tolerance)")
+    numba.set_num_threads(1)
+    _write_json(output, tolerance_probe_rows(atlas_spec))
+    click.echo(f"wrote {output}", err=True)
+
+
 @atlas.command("table", short_help="Join errors, costs and pulse runs into one table.")
 @click.option("--linear", "linear_file", required=True, type=click.Path(dir_okay=False, exists=True),
               help="The linear errors (`atlas linear`'s output).")
 @click.option("--probe", "probe_files", multiple=True, type=click.Path(dir_okay=False, exists=True),
               help="A probe's costs (`atlas probe`'s output; repeatable).")
+@click.option("--tolerance-probe", "tolerance_probe", type=click.Path(dir_okay=False, exists=True),
+              help="The density-tolerance probe's costs (`atlas probe-tolerance`'s output).")
 @click.option("--run", "runs", multiple=True, nargs=2, type=click.Path(exists=True),
               help="A pulse run: its directory (summary.json, and snapshot.npz if it finished) and its benchmark file.")
 @_output_option
-def table_command(linear_file, probe_files, runs, output):
+def table_command(linear_file, probe_files, tolerance_probe, runs, output):
     """Join the linear errors, the probes and the pulse runs into accuracy_cost.csv."""
-    from .table import linear_table, order_rows, pulse_row, write_table
+    from .table import linear_table, order_rows, pulse_row, tolerance_probe_table, write_table
 
     probes = [p for f in probe_files for p in json.loads(Path(f).read_text())]
     rows = linear_table(json.loads(Path(linear_file).read_text()), probes)
     pulses = [pulse_row(run_dir, benchmark) for run_dir, benchmark in runs]
-    write_table(output, rows + pulses + order_rows(pulses))
+    tolerance = tolerance_probe_table(json.loads(Path(tolerance_probe).read_text())) if tolerance_probe else []
+    write_table(output, rows + pulses + order_rows(pulses) + tolerance)
     click.echo(f"wrote {output}", err=True)
 
 

@@ -10,6 +10,9 @@
          its Pareto front are numbered, and the key beside the panel names them.
 (f)      Convergence: E against dx per configuration, its measured order p in the key beside the panel;
          colour = kernel, solid xi = 1, dashed xi = 1/2, the marker the stress treatment.
+(g), (h) With a density-tolerance axis in the table (tolerance rows, variable h), a third row: (g) the
+         probe's and the pulse run's seconds per particle-step and the density evaluations per step against
+         physics.density_tolerance; (h) the pulse's E against it. Without such rows the figure has two rows.
 """
 from __future__ import annotations
 
@@ -98,15 +101,56 @@ def _key(ax, handles, title):
               alignment="left", frameon=False, borderaxespad=0.0, handlelength=2.2, labelspacing=0.35)
 
 
+def _tolerance_panels(axes, tolerance):
+    """(g) cost and density evaluations, (h) the pulse's E, against the density tolerance (module doc)."""
+    probes = sorted((r for r in tolerance if r["measure"] == "probe_cost"), key=lambda r: r["density_tolerance"])
+    runs = sorted((r for r in tolerance if r["measure"] == "l1_relative"), key=lambda r: r["density_tolerance"])
+    ax = axes[0]
+    for pts, label, marker in ((probes, "probe", "o"), (runs, "pulse run", "s")):
+        if pts:
+            ax.plot([r["density_tolerance"] for r in pts], [r["seconds_per_particle_step"] for r in pts],
+                    marker + "-", color="k", ms=4, lw=0.8, mfc="none" if marker == "o" else "k", label=label)
+    ax.set_xscale("log")
+    ax.set_ylim(bottom=0)
+    ax.set_xlabel(r"physics.density_tolerance ($|\Delta h|/h$)")
+    ax.set_ylabel("seconds per particle-step")
+    twin = ax.twinx()
+    for pts, marker in ((probes, "o"), (runs, "s")):
+        ok = [r for r in pts if r["density_iterations"] is not None]
+        twin.plot([r["density_tolerance"] for r in ok], [r["density_iterations"] for r in ok], marker + ":",
+                  color="C3", ms=3, lw=0.8, mfc="none" if marker == "o" else "C3")
+    twin.set_ylabel("density evaluations per step (largest)", color="C3")
+    ax.legend(fontsize=KEY_FONT, loc="upper right")
+    first = (probes or runs)[0]
+    panel_letter(ax, "g", f"cost against density tolerance, {KERNEL_LABELS[first['kernel']]} "
+                          f"h = {first['h_over_dx']:g} dx, variable h")
+    ax = axes[1]
+    ok = [r for r in runs if r["value"] is not None]
+    ax.plot([r["density_tolerance"] for r in ok], [r["value"] for r in ok], "s-", color=KERNEL_COLOURS[runs[0]["kernel"]]
+            if runs else "k", ms=4, lw=0.8)
+    for r in runs:
+        if r["value"] is None:
+            ax.plot(r["density_tolerance"], 1.0, "x", color="k", ms=4, transform=ax.get_xaxis_transform(), clip_on=False)
+    ax.set_xscale("log")
+    ax.set_xlabel(r"physics.density_tolerance ($|\Delta h|/h$)")
+    ax.set_ylabel("relative L1 error E")
+    ax.ticklabel_format(axis="y", useOffset=False)
+    title = (rf"fixed-width pulse, $\xi = {runs[0]['xi']:g}$, {runs[0]['stress']}, $\beta = {runs[0]['beta']:g}$, "
+             f"{runs[0]['columns']} columns") if runs else "fixed-width pulse"
+    panel_letter(ax, "h", title)
+
+
 def draw(rows, outputs, threshold=0.01):
     linear = [r for r in rows if r["part"] == "linear" and r["mode"] == "slow"]
     pulses = [r for r in rows if r["part"] == "pulse"]
+    tolerance = [r for r in rows if r["part"] == "tolerance"]
     orders = {(r["kernel"], r["h_over_dx"], r["xi"], r["stress"], r["beta"]): r["value"]
               for r in rows if r["part"] == "order"}
     betas = sorted({r["beta"] for r in linear}, reverse=True)
     ncol = len(betas) + 1
-    fig, axes = figure(2, ncol + 1, layout="constrained", gridspec_kw={"width_ratios": [1.0] * ncol + [0.62]})
-    fig.set_size_inches(4.6 * ncol + 3.0, 8.0)
+    nrow = 3 if tolerance else 2
+    fig, axes = figure(nrow, ncol + 1, layout="constrained", gridspec_kw={"width_ratios": [1.0] * ncol + [0.62]})
+    fig.set_size_inches(4.6 * ncol + 3.0, 4.0 * nrow)
     fronts = []
     for j, beta in enumerate(betas):
         for i, region in enumerate(["long", "k<=0.25"]):
@@ -163,6 +207,10 @@ def draw(rows, outputs, threshold=0.01):
     ax.set_ylabel("relative L1 error E")
     panel_letter(ax, "f", "convergence of the pulse, measured order p")
     _key(axes[1, -1], lines, "(f) configurations and their order p")
+    if tolerance:
+        _tolerance_panels(axes[2], tolerance)
+        for ax in axes[2, 2:]:
+            ax.axis("off")
     fig.suptitle("What accuracy costs: open markers xi = 1, filled xi = 1/2, colour = kernel; "
                  "pulse: triangles artificial stress (pointing down: with the viscosity switch), diamonds riemann; "
                  "x = unstable (omega^2 < 0)", fontsize=8)

@@ -14,6 +14,10 @@ A run that blows up (an unstable configuration: omega^2 < 0, eq 26) shrinks its 
 every run is capped at `step_cap` times the steps a stable run takes, t_end c_f / (C h) with the Courant
 number C = 0.3 and the fast speed along B0, c_f = sqrt(c^2 + v_A^2), v_A^2 = 2 c^2 / beta; a capped run
 (summary.json: end = max_steps) is recorded as unstable, never as an error number.
+
+The density-tolerance axis (`tolerance_axis_runs`, config accuracy_cost.density_tolerance): one configuration at one
+resolution with variable h (variable_h: true, the h of eq 6 solved per particle) at each h-iteration tolerance
+physics.density_tolerance, the |dh|/h at which a particle's iteration stops.
 """
 from __future__ import annotations
 
@@ -31,8 +35,9 @@ COURANT = 0.3      # the scenes' run.courant default (spmrepro/sim/scene.py)
 
 
 def run_id(run: dict) -> str:
+    tolerance = f"_variable-h_tol{run['density_tolerance']:g}" if "density_tolerance" in run else ""
     return (f"{run['kernel']}_h{run['h_over_dx']:g}_xi{run['xi']:g}_{run['stress']}_beta{run['beta']:g}"
-            f"_n{run['columns']}")
+            f"_n{run['columns']}{tolerance}")
 
 
 def pulse_runs(spec: dict) -> dict[str, dict]:
@@ -44,6 +49,19 @@ def pulse_runs(spec: dict) -> dict[str, dict]:
             for columns in spec["columns"]:
                 run = {**dict(zip(CHOICES, values)), "columns": int(columns)}
                 runs[run_id(run)] = run
+    return runs
+
+
+def tolerance_axis_runs(atlas: dict) -> dict[str, dict]:
+    """{run id: run} of the density-tolerance axis: `atlas["density_tolerance"]`'s configuration and columns
+    once per tolerance ({} without that section)."""
+    spec = atlas.get("density_tolerance")
+    if not spec:
+        return {}
+    runs = {}
+    for tolerance in spec["tolerances"]:
+        run = {**{c: spec[c] for c in CHOICES}, "columns": int(spec["columns"]), "density_tolerance": float(tolerance)}
+        runs[run_id(run)] = run
     return runs
 
 
@@ -59,11 +77,13 @@ def run_overrides(spec: dict, run: dict) -> list[str]:
     half, rows, n = float(spec["half_length"]), int(spec["rows"]), int(run["columns"])
     dx = 2.0 * half / n
     pulse = {"amplitude": spec["amplitude"], "width": spec["width"], "centre": 0.0}
+    variable_h = (["variable_h=true", f"physics.density_tolerance={run['density_tolerance']!r}"]
+                  if "density_tolerance" in run else [])
     return [f"kernel={run['kernel']}", f"h_fact={run['h_over_dx']}", f"physics.xi={run['xi']}",
             *overrides(run["stress"]), f"initial.magnetic_field.beta={run['beta']}",
             f"box.lo=[{-half!r}, {-0.5 * rows * dx!r}]", f"box.hi=[{half!r}, {0.5 * rows * dx!r}]",
             f"particles.lattice=[{n}, {rows}]", f"initial.pulse={json.dumps(pulse)}", f"run.t_end={spec['t_end']}",
-            f"run.max_steps={step_cap(spec, run)}"]
+            f"run.max_steps={step_cap(spec, run)}", *variable_h]
 
 
 def relative_l1(snap) -> float:

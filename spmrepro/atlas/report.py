@@ -149,6 +149,38 @@ def pulse_lines(rows, threshold) -> list[str]:
     return lines
 
 
+def tolerance_lines(rows) -> list[str]:
+    """The density-tolerance axis: per tolerance the pulse's E (and its change from the tightest tolerance's), the
+    density evaluations per step and the cost per particle-step of the pulse run and of the probe."""
+    tolerance = [r for r in rows if r["part"] == "tolerance"]
+    if not tolerance:
+        return []
+    runs = {r["density_tolerance"]: r for r in tolerance if r["measure"] == "l1_relative"}
+    probes = {r["density_tolerance"]: r for r in tolerance if r["measure"] == "probe_cost"}
+    first = next(iter(runs.values()), None) or next(iter(probes.values()))
+    name = _config_name(*(first[k] for k in CONFIG_KEYS)) if runs else _config_name(first["kernel"], first["h_over_dx"])
+    tightest = runs[min(runs)]["value"] if runs else None
+
+    def number(value, fmt):
+        return "" if value is None else format(value, fmt)
+
+    lines = ["", f"**Density tolerance** (variable h, {name}; physics.density_tolerance is the |dh|/h at which a "
+             "particle's h iteration stops; the pulse at "
+             + (f"{first['columns']} columns" if runs else "no resolution") + ", the probe on its lattice):", "",
+             "| density tolerance | pulse E | E / E at the tightest - 1 | density evaluations per step, pulse "
+             "| s per particle-step, pulse | density evaluations per step, probe | s per particle-step, probe |",
+             "|---|---|---|---|---|---|---|"]
+    for tol in sorted(set(runs) | set(probes), reverse=True):
+        run, probe = runs.get(tol, {}), probes.get(tol, {})
+        value = run.get("value")
+        change = None if value is None or not tightest else 100 * (value / tightest - 1)
+        lines.append(f"| {tol:g} | {'unstable' if run.get('unstable') else number(value, '.4g')} "
+                     f"| {'' if change is None else format(change, '+.2g') + ' %'} "
+                     f"| {number(run.get('density_iterations'), '.3g')} | {number(run.get('seconds_per_particle_step'), '.3g')} "
+                     f"| {number(probe.get('density_iterations'), '.3g')} | {number(probe.get('seconds_per_particle_step'), '.3g')} |")
+    return lines
+
+
 def section(rows, comparisons, threshold) -> str:
     linear = _linear(rows)
     lines = [BEGIN, "",
@@ -162,5 +194,6 @@ def section(rows, comparisons, threshold) -> str:
               "simulated time dx/c at fixed dx, which ranks):", ""]
     lines += recommendation_table(linear, threshold)
     lines += pulse_lines(rows, threshold)
+    lines += tolerance_lines(rows)
     lines += ["", END]
     return "\n".join(lines) + "\n"

@@ -1,12 +1,17 @@
 """The atlas table, results/accuracy_cost.csv: one row per (configuration, measure), every number measured.
 
 Columns (empty where a column does not apply to the row's part):
-  part               linear | pulse | order
+  part               linear | pulse | order | tolerance
   kernel, h_over_dx, xi, beta, stress, columns (the pulse's lattice columns N), dx; stress is the treatment's
                      label: central, artificial, artificial-switch or riemann (spmrepro/atlas/treatment.py)
   mode, region       linear rows: slow | fast; long | k<=0.25 | k<=0.5 (spmrepro/atlas/linear.py)
   measure, value     phase_error (worst |c_num/c_exact - 1|), l1_relative (the pulse's E,
-                     spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions)
+                     spmrepro/atlas/pulse.py) or l1_order (the least-squares order of E over the resolutions);
+                     tolerance rows (the density-tolerance axis: variable h, one configuration): l1_relative of
+                     its pulse run, or probe_cost (the value is the probe's seconds per particle-step)
+  density_tolerance  tolerance rows: physics.density_tolerance, the |dh|/h at which the h iteration stops
+  density_iterations tolerance rows: the largest number of density evaluations a particle took per step, the
+                     mean over the steps (the run's history; the probe's timed steps)
   unstable           linear rows: omega^2 < 0 somewhere in the region; pulse rows: the run blew up (stopped at
                      its step cap or by a guard, e.g. the tensile-instability clumping check, max|v| above twice
                      the initial amplitude at the end, or its lattice columns broke up); the value is then empty
@@ -38,7 +43,8 @@ from .treatment import treatment
 GROWTH_LIMIT = 2.0   # a linear wave never exceeds its initial amplitude A by this factor: max|v| > 2A is a blow-up
 COLUMNS = ["part", "kernel", "h_over_dx", "xi", "beta", "stress", "columns", "dx", "mode", "region", "measure",
            "value", "unstable", "lattice_neighbours", "neighbours", "seconds_per_particle_step", "dt_over_dx",
-           "particles", "steps", "step_seconds", "wall_seconds", "max_rss_mb"]
+           "particles", "steps", "step_seconds", "wall_seconds", "max_rss_mb", "density_tolerance",
+           "density_iterations"]
 
 
 def read_benchmark(path) -> dict:
@@ -64,6 +70,17 @@ def linear_table(linear_rows, probes) -> list[dict]:
     return rows
 
 
+def tolerance_probe_table(probes) -> list[dict]:
+    """The density-tolerance probe's rows (spmrepro/atlas/probe.py, `tolerance_probe_rows`)."""
+    return [{"part": "tolerance", "kernel": p["kernel"], "h_over_dx": p["h_over_dx"], "stress": p["stress"],
+             "measure": "probe_cost", "value": p["seconds_per_particle_step"], "unstable": False,
+             "lattice_neighbours": lattice_neighbours(p["kernel"], p["h_over_dx"]), "neighbours": p["neighbours"],
+             "seconds_per_particle_step": p["seconds_per_particle_step"], "dt_over_dx": p["dt_over_dx"],
+             "particles": p["particles"], "steps": p["steps"] * p["repeats"],
+             "density_tolerance": p["density_tolerance"], "density_iterations": p["density_iterations"]}
+            for p in probes]
+
+
 def pulse_run(summary: dict) -> tuple[dict, float | None]:
     """The run's choices (kernel, h_over_dx, xi, stress, columns) and beta, from its summary's scene config."""
     scene = Snapshot()
@@ -82,27 +99,37 @@ def pulse_row(run_dir, benchmark) -> dict:
     particles, steps = summary["particles"], summary["steps"]
     loop = summary.get("step_seconds_this_process")
     dx = (config["box"]["hi"][0] - config["box"]["lo"][0]) / run["columns"]
-    value = None
+    value, iterations = None, None
     last = summary["last"]
     grown = last["v_max"] > GROWTH_LIMIT * float(config["initial"]["pulse"]["amplitude"])
     if summary["finished"] and not grown:   # else capped at run.max_steps, stopped by a guard, or grown: it blew up
         try:
-            value = relative_l1(load_snapshot(run_dir / "snapshot.npz"))
+            snap = load_snapshot(run_dir / "snapshot.npz")
+            value = relative_l1(snap)
+            iterations = float(np.mean(snap.history["density_iterations"][1:]))
         except InputError:                  # the lattice columns broke up: unstable too
             value = None
+    scene = Snapshot()
+    scene.scene = config
+    tolerance = {}
+    if scene.setting("variable_h"):         # a run of the density-tolerance axis
+        tolerance = {"part": "tolerance", "density_tolerance": float(scene.setting("physics.density_tolerance")),
+                     "density_iterations": iterations}
     return {"part": "pulse", **run, "beta": beta, "dx": dx, "measure": "l1_relative",
             "value": value, "unstable": value is None,
             "lattice_neighbours": lattice_neighbours(run["kernel"], run["h_over_dx"]),
             "neighbours": last["neighbours"],
             "seconds_per_particle_step": loop / (particles * steps) if loop is not None and steps else None,
             "dt_over_dx": last["dt"] / dx, "particles": particles, "steps": steps, "step_seconds": loop,
-            **read_benchmark(benchmark)}
+            **read_benchmark(benchmark), **tolerance}
 
 
 def order_rows(pulse_rows) -> list[dict]:
     """The convergence order of E for every configuration run at two or more resolutions."""
     groups = {}
     for r in pulse_rows:
+        if r["part"] != "pulse":
+            continue
         groups.setdefault((r["kernel"], r["h_over_dx"], r["xi"], r["stress"], r["beta"]), []).append(r)
     rows = []
     for (kernel, h, xi, stress, beta), runs in groups.items():
@@ -140,7 +167,7 @@ def read_table(path) -> list[dict]:
     """The CSV back as dicts of floats (numbers), bools (unstable) and strings; empty cells are None."""
     numeric = {"h_over_dx", "xi", "beta", "dx", "value", "lattice_neighbours", "neighbours",
                "seconds_per_particle_step", "dt_over_dx", "particles", "steps", "step_seconds", "wall_seconds",
-               "max_rss_mb"}
+               "max_rss_mb", "density_tolerance", "density_iterations"}
     rows = []
     with open(path, newline="") as handle:
         for rec in csv.DictReader(handle):

@@ -63,6 +63,7 @@ class Snapshot(dict):
                 "steps": self.steps, "t_end": None if t_end is None else float(t_end), "xi": self.xi,
                 "kernel": self.kernel, "beta": self.beta, "xi_form": str(self.setting("physics.xi_form")),
                 "variable_h": bool(self.setting("variable_h")),
+                "density_tolerance": float(self.setting("physics.density_tolerance")),
                 "particles": int(self["m"].size), "stress": str(self.setting("physics.stress"))}
 
 

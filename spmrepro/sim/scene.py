@@ -243,6 +243,7 @@ def _physics(r: dict) -> Physics:
         xi_form=ph["xi_form"],
         h_fact=r["h_fact"],
         variable_h=r["variable_h"],
+        density_tolerance=ph["density_tolerance"],
         second_order=ph["second_order"],
         cleaning=Cleaning(ph["cleaning"]["sigma"]) if _on(ph["cleaning"]) else None,
         gravity=TanhGravity(ph["gravity"]["g0"], ph["gravity"]["scale"]) if _on(ph["gravity"]) else None,

@@ -147,6 +147,16 @@ properties:
           eq 7 (`paper`). The two are the same at constant h.
         enum: [symmetric, paper]
         default: symmetric
+      density_tolerance:
+        description: >
+          Convergence of each particle's smoothing-length iteration (with `variable_h`): it stops when
+          |Δh|/h < density_tolerance. Without `variable_h` h does not change and the key has no effect. How
+          the experiments' measures depend on it: `snakemake --cores 2 density_tolerance`
+          (docs/how-to/convergence.md).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 1.0e-4
       second_order:
         description: Second-order reconstruction of the Riemann problem's states (`riemann` only).
         type: boolean

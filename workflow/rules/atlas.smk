@@ -3,17 +3,21 @@
 #
 #   atlas_linear   <results>/atlas/linear.json            worst phase errors (spmrepro/atlas/linear.py)
 #   atlas_probe    <results>/atlas/probe-{stress}.json    engine cost per (kernel, h) (spmrepro/atlas/probe.py)
-#   atlas_pulse    <results>/atlas/pulse/{run}/           one fixed-width pulse run (`spmrepro simulate`)
+#   atlas_probe_tolerance  <results>/atlas/probe-tolerance.json   engine cost per density tolerance, variable h
+#                  (config accuracy_cost.density_tolerance; without that section the atlas has no such axis)
+#   atlas_pulse    <results>/atlas/pulse/{run}/           one fixed-width pulse run (`spmrepro simulate`), the
+#                  density-tolerance axis's runs among them
 #   atlas_table    <results>/accuracy_cost.csv            everything joined (spmrepro/atlas/table.py)
 #   atlas_figure   <results>/figures/accuracy_cost.png
 #   atlas_report   <results>/accuracy_cost.md             the generated page: sentences, recommendation table
 # and, for the report, rule accuracy_cost_table (report.smk): <results>/accuracy_cost.html.
-from spmrepro.atlas.pulse import pulse_runs
+from spmrepro.atlas.pulse import pulse_runs, tolerance_axis_runs
 from spmrepro.atlas.treatment import TREATMENTS
 
 ATLAS = config.get("accuracy_cost")
 ATLAS_SPEC = json.dumps(ATLAS, sort_keys=True) if ATLAS else "{}"
-ATLAS_RUNS = pulse_runs(ATLAS["pulse"]) if ATLAS else {}
+ATLAS_RUNS = {**pulse_runs(ATLAS["pulse"]), **tolerance_axis_runs(ATLAS)} if ATLAS else {}
+ATLAS_TOLERANCE_PROBE = [results_path("atlas/probe-tolerance.json")] if ATLAS and "density_tolerance" in ATLAS else []
 ATLAS_CODE = code(*RUN_CODE, "config.schema.yaml", "atlas/__init__.py", "atlas/cli.py")
 
 
@@ -58,6 +62,26 @@ rule atlas_probe:
         "spmrepro pipeline atlas probe --spec {params.spec:q} --stress {wildcards.stress} --output {output} 2> {log}"
 
 
+rule atlas_probe_tolerance:
+    input:
+        scene=ATLAS["probe"]["scene"] if ATLAS else [],
+        code=ATLAS_CODE + ENGINE_CODE + code("atlas/probe.py", "atlas/treatment.py"),
+    output:
+        results_path("atlas/probe-tolerance.json"),
+    message:
+        "atlas: the engine's seconds per particle-step at each density tolerance (variable h) -> {output}"
+    params:
+        spec=ATLAS_SPEC,
+    log:
+        results_path("logs/atlas_probe/tolerance.log"),
+    benchmark:
+        results_path("benchmarks/atlas_probe/tolerance.tsv")
+    conda:
+        ENV
+    shell:
+        "spmrepro pipeline atlas probe-tolerance --spec {params.spec:q} --output {output} 2> {log}"
+
+
 rule atlas_pulse:
     input:
         scene=ATLAS["pulse"]["scene"] if ATLAS else [],
@@ -88,6 +112,7 @@ rule atlas_table:
     input:
         linear=results_path("atlas/linear.json"),
         probes=[results_path(f"atlas/probe-{s}.json") for s in (ATLAS["probe"]["stress"] if ATLAS else [])],
+        tolerance_probe=ATLAS_TOLERANCE_PROBE,
         runs=[results_path(f"atlas/pulse/{run}/summary.json") for run in ATLAS_RUNS],
         benchmarks=[results_path(f"benchmarks/atlas_pulse/{run}.tsv") for run in ATLAS_RUNS],
         code=ATLAS_CODE + code("atlas/table.py", "atlas/pulse.py", "atlas/treatment.py", "atlas/linear.py",

@@ -330,6 +330,7 @@ def atlas_run_options(wildcards):
 
 def atlas_table_options(wildcards, input):
     return " ".join([f"--probe {p}" for p in input.probes]
+                    + [f"--tolerance-probe {p}" for p in input.tolerance_probe]
                     + [f"--run {Path(s).parent} {b}" for s, b in zip(input.runs, input.benchmarks)])
 
 
@@ -455,5 +456,84 @@ def convergence_runtime(wildcards):
     return int((2 * cost[0] * scale + COLD_COMPILE_S) / 60) + 1
 
 
-def convergence_data():
-    return [results_path(f"convergence/{e}/{level}.npz") for e in CONVERGENCE for level in convergence_levels(e)]
+
+# The density-tolerance study (workflow/rules/convergence.smk): config `density_tolerance.<experiment>`. Its runs
+# are the experiment's runs under `simulate` (same resolution, same settled particles) with
+# physics.density_tolerance set; wildcard {level} = "tol<value>".
+DENSITY_TOLERANCE = config.get("density_tolerance") or {}
+# what each study's levels vary (spmrepro pipeline convergence table --axis), and its levels' data files
+STUDY_AXIS = {"convergence": "mean_spacing", "density_tolerance": "density_tolerance"}
+
+
+def tolerance_levels(experiment):
+    """{level id: physics.density_tolerance} of the experiment's tolerances."""
+    return {f"tol{tol:g}": tol for tol in DENSITY_TOLERANCE[experiment]["tolerances"]}
+
+
+def tolerance_runs(experiment):
+    sweep = DENSITY_TOLERANCE[experiment].get("sweep", config["simulate"][experiment].get("sweep", {}))
+    return sweep_runs(sweep)
+
+
+def _tolerance_sets(experiment, level, run):
+    return {**_sets(experiment, tolerance_runs(experiment)[run]),
+            "physics.density_tolerance": tolerance_levels(experiment)[level]}
+
+
+@functools.cache
+def tolerance_scene(experiment, level, run):
+    return resolve_with(experiment, _tolerance_sets(experiment, level, run))
+
+
+def check_tolerance_scenes():
+    """Every tolerance's runs resolved before any job starts: a bad tolerance or sweep is one line."""
+    for experiment in DENSITY_TOLERANCE:
+        if experiment not in config.get("simulate", {}):
+            sys.exit(f"spmrepro: error: density_tolerance.{experiment}: no simulate.{experiment} to take its runs from")
+        for level in tolerance_levels(experiment):
+            for run in tolerance_runs(experiment):
+                try:
+                    scene = tolerance_scene(experiment, level, run)
+                except InputError as err:
+                    sys.exit(f"spmrepro: error: density_tolerance.{experiment} ({level}, run {run}): {err}")
+                if not scene["variable_h"]:
+                    sys.exit(f"spmrepro: error: density_tolerance.{experiment} (run {run}): constant h "
+                             "(variable_h: false) does not iterate h; sweep variable_h: [true]")
+
+
+def _tolerance_settled(wildcards):
+    """The settled particles of the experiment's runs under `simulate` (rule settle), for a scene that settles."""
+    scene = tolerance_scene(wildcards.experiment, wildcards.level, wildcards.run)
+    return results_path(f"sim/{wildcards.experiment}/settled-{scene['kernel']}.npz") if scene["particles"].get("settled") else None
+
+
+def tolerance_run_inputs(wildcards):
+    inputs = {"scene": scene_file(wildcards), "code": ENGINE_CODE}
+    if _tolerance_settled(wildcards):
+        inputs["particles"] = _tolerance_settled(wildcards)
+    return inputs
+
+
+def tolerance_run_options(wildcards):
+    options = set_options(_tolerance_sets(wildcards.experiment, wildcards.level, wildcards.run))
+    particles = _tolerance_settled(wildcards)
+    return options + (f" --particles {particles}" if particles else "")
+
+
+def study_levels(study, experiment):
+    return convergence_levels(experiment) if study == "convergence" else tolerance_levels(experiment)
+
+
+def study_runs(study, experiment):
+    return convergence_runs(experiment) if study == "convergence" else tolerance_runs(experiment)
+
+
+def study_snapshots(wildcards):
+    return [results_path(f"{wildcards.study}/{wildcards.experiment}/{wildcards.level}/{run}/snapshot.npz")
+            for run in study_runs(wildcards.study, wildcards.experiment)]
+
+
+def study_data(wildcards):
+    experiments = CONVERGENCE if wildcards.study == "convergence" else DENSITY_TOLERANCE
+    return [results_path(f"{wildcards.study}/{e}/{level}.npz") for e in experiments
+            for level in study_levels(wildcards.study, e)]
