@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from test_pipeline import QUICK, QUICK_RESULTS, SPMREPRO, copy_workflow, quick_target, run, snakemake, snapshot
+from test_pipeline import QUICK, QUICK_RESULTS, ROOT, SPMREPRO, copy_workflow, quick_target, run, snakemake, snapshot
 
 from spmrepro.checks.convergence import default_level, default_resolution
 from spmrepro.experiments.snapshot import Snapshot, measures_array, momentum_injected
@@ -59,10 +59,20 @@ def convergence_run(tmp_path_factory):
     return quick_target(tmp_path_factory, "convergence", "convergence")
 
 
-def test_quick_convergence_tables_every_resolution_and_states_the_default(convergence_run):
-    workdir, _, _ = convergence_run
+@pytest.fixture(scope="module")
+def tolerance_run(tmp_path_factory):
+    return quick_target(tmp_path_factory, "density_tolerance", "density_tolerance")
+
+
+def study_table(study_run, study):
+    """(workdir, its quick results, the study's table) of a quick study run."""
+    workdir = study_run[0]
     results = workdir / QUICK_RESULTS
-    table = json.loads((results / "convergence.json").read_text())
+    return workdir, results, json.loads((results / f"{study}.json").read_text())
+
+
+def test_quick_convergence_tables_every_resolution_and_states_the_default(convergence_run):
+    workdir, results, table = study_table(convergence_run, "convergence")
     with open(results / "convergence.csv") as handle:
         rows = list(csv.DictReader(handle))
     assert len(rows) == len(table["rows"])
@@ -101,11 +111,12 @@ def test_a_bad_study_config_is_one_line(tmp_path, target, bad, words):
     assert len(lines) == 1 and words in lines[0], proc.stdout + proc.stderr
 
 
-def _hydrostatic_file(path, count, centre):
-    """A hydrostatic data file of one run at particles.settled.count `count` (box 4 x 0.5)."""
+def _hydrostatic_file(path, count, centre, **more):
+    """A hydrostatic data file of one run at particles.settled.count `count` (box 4 x 0.5), with the run measures
+    `more`."""
     run_ = {"xi": 1.0, "beta": 0.1, "particles": count[0] * count[1], "settled_count": list(count),
             "mean_spacing": (2.0 / (count[0] * count[1])) ** 0.5, "median_residual_centre": centre,
-            "median_residual_tails": -centre, "momentum_max": 1e-4}
+            "median_residual_tails": -centre, "momentum_max": 1e-4, **more}
     save_scan(path, "hydrostatic", {"kind": "hydrostatic"},
               {"residual": np.array([[-0.5, 0.5]]), "measures": measures_array({"runs": [run_]})})
     return str(path)
@@ -135,15 +146,8 @@ def test_the_density_tolerance_axis_picks_the_loosest_within_the_tightests_toler
     assert [r["within"] for r in sorted(rows, key=lambda r: r["density_tolerance"])] == [True, True, True, False, True]
 
 
-@pytest.fixture(scope="module")
-def tolerance_run(tmp_path_factory):
-    return quick_target(tmp_path_factory, "density_tolerance", "density_tolerance")
-
-
 def test_quick_density_tolerance_runs_every_tolerance_and_states_the_default(tolerance_run):
-    workdir, _, _ = tolerance_run
-    results = workdir / QUICK_RESULTS
-    table = json.loads((results / "density_tolerance.json").read_text())
+    workdir, results, table = study_table(tolerance_run, "density_tolerance")
     assert table["axis"] == "density_tolerance"
     quick = yaml.safe_load((workdir / "config" / "quick.yaml").read_text())["density_tolerance"]
     assert set(quick) == {"isolated_wave", "colliding_flows", "hydrostatic"}
@@ -178,3 +182,23 @@ def test_quick_density_tolerance_starts_from_the_default_runs_particles_and_reru
                      for p in (workdir / QUICK_RESULTS).rglob("settled-*.npz"))
     assert settled == ["sim/colliding_flows/settled-truncated-gaussian.npz", "sim/hydrostatic/settled-truncated-gaussian.npz"]
     assert "Nothing to be done" in snakemake(workdir, "-n", *QUICK, "--", "density_tolerance")
+
+
+def test_tolerance_table_from_data_files_and_a_file_without_tolerances(tmp_path):
+    """(Run against this checkout's package: PYTHONPATH=ROOT.)"""
+    tight = _hydrostatic_file(tmp_path / "tight.npz", (100, 12), -0.045, density_tolerance=1e-6)
+    loose = _hydrostatic_file(tmp_path / "loose.npz", (100, 12), -0.047, density_tolerance=1e-3)
+    out = tmp_path / "t.json"
+    proc = run(ROOT, SPMREPRO, "pipeline", "convergence", "table", "--axis", "density_tolerance", loose, tight,
+               "-o", str(out))
+    assert proc.returncode == 0, proc.stderr
+    table = json.loads(out.read_text())
+    assert table["axis"] == "density_tolerance"
+    assert table["default"]["hydrostatic"]["density_tolerance"] == 1e-3     # 0.2 % apart, one line width is 1 %
+    assert table["default"]["hydrostatic"]["finest_density_tolerance"] == 1e-6
+    old = _hydrostatic_file(tmp_path / "old.npz", (100, 12), -0.045)
+    proc = run(ROOT, SPMREPRO, "pipeline", "convergence", "table", "--axis", "density_tolerance", old, tight,
+               "-o", str(tmp_path / "n.json"))
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert "no measure density_tolerance" in proc.stderr and not (tmp_path / "n.json").exists()
+

@@ -508,10 +508,8 @@ def _tolerance_settled(wildcards):
 
 
 def tolerance_run_inputs(wildcards):
-    inputs = {"scene": scene_file(wildcards), "code": ENGINE_CODE}
-    if _tolerance_settled(wildcards):
-        inputs["particles"] = _tolerance_settled(wildcards)
-    return inputs
+    particles = _tolerance_settled(wildcards)
+    return {"scene": scene_file(wildcards), "code": ENGINE_CODE, **({"particles": particles} if particles else {})}
 
 
 def tolerance_run_options(wildcards):
