@@ -55,13 +55,19 @@ def test_the_tolerance_is_the_finest_resolutions():
 
 
 @pytest.fixture(scope="module")
-def convergence_run(tmp_path_factory):
-    return quick_target(tmp_path_factory, "convergence", "convergence")
+def studies_run(tmp_path_factory):
+    """Both quick studies in one fresh copy, so its engine compiles once for the two."""
+    return quick_target(tmp_path_factory, "studies", "convergence", "density_tolerance")
 
 
 @pytest.fixture(scope="module")
-def tolerance_run(tmp_path_factory):
-    return quick_target(tmp_path_factory, "density_tolerance", "density_tolerance")
+def convergence_run(studies_run):
+    return studies_run
+
+
+@pytest.fixture(scope="module")
+def tolerance_run(studies_run):
+    return studies_run
 
 
 def study_table(study_run, study):
@@ -178,8 +184,9 @@ def test_quick_density_tolerance_runs_every_tolerance_and_states_the_default(tol
 def test_quick_density_tolerance_starts_from_the_default_runs_particles_and_reruns_nothing(tolerance_run):
     workdir, log, before = tolerance_run
     assert snapshot(workdir) == before
-    settled = sorted(p.relative_to(workdir / QUICK_RESULTS).as_posix()
-                     for p in (workdir / QUICK_RESULTS).rglob("settled-*.npz"))
+    results = workdir / QUICK_RESULTS
+    settled = sorted(p.relative_to(results).as_posix() for p in results.rglob("settled-*.npz")
+                     if not p.is_relative_to(results / "convergence"))   # the convergence study settles its own
     assert settled == ["sim/colliding_flows/settled-truncated-gaussian.npz", "sim/hydrostatic/settled-truncated-gaussian.npz"]
     assert "Nothing to be done" in snakemake(workdir, "-n", *QUICK, "--", "density_tolerance")
 
