@@ -6,7 +6,8 @@ from click.testing import CliRunner
 
 from spmrepro.experiments import blast_wave
 from spmrepro.experiments.snapshot import load_snapshot
-from spmrepro.experiments.draw import FIELDS, draw, draw_command, field_map
+from spmrepro.cli import cli
+from spmrepro.experiments.draw import FIELDS, draw, field_map
 from spmrepro.sim.state import Box, lattice_positions
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -55,7 +56,7 @@ def test_map_of_a_field_interpolates_it(tmp_path):
 def test_command_writes_the_picture(tmp_path):
     snapshot = lattice_snapshot(tmp_path)
     out = tmp_path / "map.png"
-    result = CliRunner().invoke(draw_command, [str(snapshot), "-o", str(out), "--field", "speed", "--map"])
+    result = CliRunner().invoke(cli, ["draw", str(snapshot), "-o", str(out), "--field", "speed", "--map"])
     assert result.exit_code == 0, result.output
     assert result.stdout.strip() == str(out) and out.read_bytes().startswith(PNG)
 
@@ -68,18 +69,18 @@ def test_command_writes_the_picture(tmp_path):
 def test_bad_field_or_format_is_one_line(tmp_path, args, message):
     snapshot = lattice_snapshot(tmp_path)
     args = [str(tmp_path / a) if a.endswith(".gif") else a for a in args]
-    result = CliRunner().invoke(draw_command, [str(snapshot), "-o", str(tmp_path / "p.png"), *args])
+    result = CliRunner().invoke(cli, ["draw", str(snapshot), "-o", str(tmp_path / "p.png"), *args])
     assert result.exit_code == 2
     assert result.stderr.startswith(message) and result.stderr.count("\n") == 1
     assert not (tmp_path / "p.png").exists()
 
 
 def test_missing_or_foreign_snapshot_is_one_line(tmp_path):
-    result = CliRunner().invoke(draw_command, [str(tmp_path / "none.npz"), "-o", str(tmp_path / "p.png")])
+    result = CliRunner().invoke(cli, ["draw", str(tmp_path / "none.npz"), "-o", str(tmp_path / "p.png")])
     assert result.exit_code == 2
     assert result.stderr == f"spmrepro: error: snapshot: file not found: {tmp_path / 'none.npz'}\n"
     foreign = tmp_path / "foreign.npz"
     np.savez(foreign, a=np.zeros(3))
-    result = CliRunner().invoke(draw_command, [str(foreign), "-o", str(tmp_path / "p.png")])
+    result = CliRunner().invoke(cli, ["draw", str(foreign), "-o", str(tmp_path / "p.png")])
     assert result.exit_code == 2 and "is not a spmrepro snapshot" in result.stderr
     assert result.stderr.count("\n") == 1
