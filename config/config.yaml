@@ -187,10 +187,10 @@ density_tolerance:        # the variable-h runs above at several h-iteration tol
   isolated_wave:          # Fig 8's variable-h runs (with constant h the iteration does not run); to 1e-7: the xi = 1
     tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]   # train's front moves until 1e-6 (docs/how-to/convergence.md)
     sweep: {xi: [1.0, 0.5], kernel: [truncated-gaussian, cubic, quintic], variable_h: [true]}
-  colliding_flows:
-    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
+  colliding_flows:       # to 1e-7, one beyond the default physics.density_tolerance 1e-6
+    tolerances: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
   hydrostatic:
-    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
+    tolerances: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
 accuracy_cost:            # the accuracy-cost atlas: `snakemake --cores 2 accuracy_cost`, not part of `all`
   linear:                 # worst |c_num/c_exact - 1| over theta, long wavelengths and |k| dx/pi <= each band
     kernels: [gaussian, truncated-gaussian, cubic, quintic, wendland-c2, wendland-c4]

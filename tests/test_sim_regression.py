@@ -55,6 +55,7 @@ def test_engine_reproduces_the_reference_results(reference, path, name):
     ref = {k.split("/", 1)[1]: v for k, v in reference[path].items() if k.startswith(name + "/")}
     cfg = json.loads(str(ref["scene"]))
     cfg["physics"]["stress"] = cfg["physics"].pop("dissipation")  # the stored scenes use the reference engine's key name
+    cfg["physics"].setdefault("density_tolerance", 1e-4)  # the reference engine's fixed h-iteration tolerance
     scene = build_scene(cfg)
     initial = {k[len("initial_"):]: v.copy() for k, v in ref.items() if k.startswith("initial_")}
     engine = Engine(State(**initial), scene.box, scene.physics)

@@ -5,7 +5,7 @@ Omega_a = 1 + h_a / (2 rho_a) sum_b m_b dW_ab(h_a)/dh_a   (d = 2).
 Per particle a safeguarded Newton-Raphson on f(h) = m (h_fact/h)^2 - rho(h): every iterate is
 kept inside a bracket [lo, hi] with f(lo) > 0 > f(hi); a step that leaves it, or Omega <= 0, is
 replaced by bisection (physics §4), as is every step after NEWTON_ITERATIONS.
-Converged when |dh|/h < tol (1e-4, our choice; physics §4).
+Converged when |dh|/h < tol (default 1e-6, our choice; physics §4).
 
 The neighbour search and the solve are one pass (DensitySolve, run by neighbours.fill_rows): a
 particle's row is scanned (neighbours.scan_row), its squared distances kept in a scratch row, and its h

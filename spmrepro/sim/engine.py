@@ -57,7 +57,7 @@ class Physics:
     viscosity_switch: ViscositySwitch | None = None
     courant: float = 0.3
     force_factor: float = 0.25
-    density_tolerance: float = 1e-4
+    density_tolerance: float = 1e-6
     search_skin: float = 1.05
 
     def __post_init__(self):

@@ -165,7 +165,7 @@ properties:
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
-        default: 1.0e-4
+        default: 1.0e-6
       second_order:
         description: Second-order reconstruction of the Riemann problem's states (`riemann` only).
         type: boolean
