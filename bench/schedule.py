@@ -5,7 +5,8 @@ timings, `snakemake --cores 2 cost_table`) takes its measured wall time; a job s
 enough cores are free, ready jobs in the order snakemake uses (highest priority first: figures 30, analyses
 20, linear scans 10, particle jobs spmrepro.job_order's; equal priorities the longer job first). Dependencies:
 a particle figure needs its experiment's analysis, the analysis all its runs, a run its experiment's settled
-particles; the linear figures need the linear scans; the claims and the reference check need every figure.
+particles; the linear figures need the linear scans, the lattice table and figure the lattice scan; the claims
+and the reference check need every figure and the lattice scan.
 
 `--threads EXPERIMENT=N` replays another thread count for an experiment measured at 2 threads: a one-thread
 job takes 2 / R times its two-thread wall time, R the median ratio of bench/results/job_threads.json (two
@@ -36,7 +37,7 @@ from spmrepro.job_order import SETTLE, particle_priorities  # noqa: E402
 RESULTS = ROOT / "bench" / "results" / "schedule.json"
 FIGURE_OF_EXPERIMENT = {"isolated_wave": "fig08", "colliding_flows": "fig09", "hydrostatic": "fig10",
                         "blast_wave": "fig11"}
-RULE_PRIORITY = {"figure": 30, "analyse": 20, "linear_scan": 10}
+RULE_PRIORITY = {"figure": 30, "lattice_figure": 30, "analyse": 20, "linear_scan": 10, "lattice_scan": 10}
 
 
 @dataclass
@@ -93,10 +94,13 @@ def wire(jobs: list[Job], threads: dict[str, int], ordered: bool) -> dict[str, J
             experiment = {f: e for e, f in FIGURE_OF_EXPERIMENT.items()}.get(j.name)
             j.needs = ([f"analyse:{experiment}"] if j.name in figures_of_experiments
                        else [s.key for s in jobs if s.rule == "linear_scan"])
-        elif j.rule == "linear_scan":
-            j.priority = RULE_PRIORITY["linear_scan"]
-        else:  # claims, reference check: after every figure
-            j.needs = [f.key for f in jobs if f.rule == "figure"]
+        elif j.rule in ("linear_scan", "lattice_scan"):
+            j.priority = RULE_PRIORITY[j.rule]
+        elif j.rule in ("lattice_table", "lattice_figure"):
+            j.priority = RULE_PRIORITY.get(j.rule, 0.0)
+            j.needs = [s.key for s in jobs if s.rule == "lattice_scan"]
+        else:  # claims, reference check: after every figure and the lattice findings
+            j.needs = [f.key for f in jobs if f.rule in ("figure", "lattice_scan")]
         j.needs = [k for k in j.needs if k in by_key]
     return by_key
 

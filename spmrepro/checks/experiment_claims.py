@@ -222,8 +222,10 @@ def variable_h_pulse_claims(scan):
                         "a finding: each run follows its own h mode's linear prediction (Fig 8's dashed lines), so the "
                         "variable-h pulse's lower, faster peak is the grad-h scheme's dispersion, not noise or "
                         "nonlinearity. What is left: the nonlinear speed c + v (a shift of about A t / 2 in x), the "
-                        "h iteration's tolerance in the variable-h runs, and at xi = 1 with variable h a grid-scale "
-                        "noise on the wave train (largest for W_4) that the linear prediction lacks"))
+                        "leapfrog's time-step error (the prediction is exact in time), and at xi = 1 with variable h "
+                        "a grid-scale noise on the wave train (largest for W_4) that the linear prediction lacks. The "
+                        "h iteration's tolerance is not a cause: the variable-h W_tG peak's shortfall is 2.9 % at "
+                        "1e-4 and 3.0 % at 1e-7 (docs/how-to/convergence.md)"))
     return rows
 
 
