@@ -81,20 +81,21 @@ def tolerance_probe_table(probes) -> list[dict]:
             for p in probes]
 
 
-def pulse_run(summary: dict) -> tuple[dict, float | None]:
-    """The run's choices (kernel, h_over_dx, xi, stress, columns) and beta, from its summary's scene config."""
+def pulse_run(summary: dict) -> tuple[dict, Snapshot]:
+    """The run's choices (kernel, h_over_dx, xi, stress, columns), and its summary's scene config as a Snapshot
+    to read further settings from."""
     scene = Snapshot()
     scene.scene = summary["scene"]
     run = {"kernel": scene.kernel, "h_over_dx": float(scene.setting("h_fact")), "xi": scene.xi,
            "stress": treatment(scene), "columns": int(scene.setting("particles.lattice")[0])}
-    return run, scene.beta
+    return run, scene
 
 
 def pulse_row(run_dir, benchmark) -> dict:
     """One pulse run: its relative L1 error and its measured costs (none but the steps for a stopped run)."""
     run_dir = Path(run_dir)
     summary = json.loads((run_dir / "summary.json").read_text())
-    run, beta = pulse_run(summary)
+    run, scene = pulse_run(summary)
     config = summary["scene"]
     particles, steps = summary["particles"], summary["steps"]
     loop = summary.get("step_seconds_this_process")
@@ -109,13 +110,11 @@ def pulse_row(run_dir, benchmark) -> dict:
             iterations = float(np.mean(snap.history["density_iterations"][1:]))
         except InputError:                  # the lattice columns broke up: unstable too
             value = None
-    scene = Snapshot()
-    scene.scene = config
     tolerance = {}
     if scene.setting("variable_h"):         # a run of the density-tolerance axis
         tolerance = {"part": "tolerance", "density_tolerance": float(scene.setting("physics.density_tolerance")),
                      "density_iterations": iterations}
-    return {"part": "pulse", **run, "beta": beta, "dx": dx, "measure": "l1_relative",
+    return {"part": "pulse", **run, "beta": scene.beta, "dx": dx, "measure": "l1_relative",
             "value": value, "unstable": value is None,
             "lattice_neighbours": lattice_neighbours(run["kernel"], run["h_over_dx"]),
             "neighbours": last["neighbours"],
