@@ -150,7 +150,7 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
   blast_wave:             # Fig 11: adiabatic, t = 0.03, the paper's 512^2 (the scene file's lattice)
     scene: config/scenes/blast-wave.yaml
     sweep: {xi: [1.0, 0.5]}
-    threads: 2
+    threads: 1
 convergence:              # the runs above at several resolutions: `snakemake --cores 2 convergence`, not part of `all`
   colliding_flows:        # particles.settled.count of each: mean spacing 0.025, 0.0125 (the default above), 0.0083, 0.005
     counts: [[280, 5], [560, 10], [840, 15], [1400, 25]]

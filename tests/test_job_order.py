@@ -10,10 +10,15 @@ COSTS = {
 }
 
 
-def test_cheapest_experiment_first_and_its_longest_run_first():
-    assert particle_order(COSTS) == [("wave", "y"), ("wave", "x"),
-                                     ("hydro", SETTLE), ("hydro", "slow"), ("hydro", "mid"), ("hydro", "fast"),
-                                     ("blast", "a"), ("blast", "b")]
+def test_longest_chain_first_a_settling_ranked_with_its_longest_run():
+    # hydro's settling ranks 9 + 1300 = 1309: after the blast runs, before its own slow run
+    assert particle_order(COSTS) == [("blast", "a"), ("blast", "b"), ("hydro", SETTLE), ("hydro", "slow"),
+                                     ("hydro", "mid"), ("hydro", "fast"), ("wave", "y"), ("wave", "x")]
+
+
+def test_a_settling_whose_chain_is_longest_starts_first():
+    costs = {"blast": {"a": 1000.0}, "hydro": {SETTLE: 50.0, "slow": 990.0}}
+    assert particle_order(costs) == [("hydro", SETTLE), ("blast", "a"), ("hydro", "slow")]
 
 
 def test_priorities_fall_evenly_from_highest_to_lowest_below_the_linear_scans():
@@ -26,6 +31,6 @@ def test_priorities_fall_evenly_from_highest_to_lowest_below_the_linear_scans():
 
 
 def test_equal_costs_are_ordered_by_name_so_the_order_is_reproducible():
-    costs = {"e2": {"r": 10.0}, "e1": {"s": 5.0, "q": 5.0}}
+    costs = {"e2": {"r": 5.0}, "e1": {"s": 5.0, "q": 5.0}}
     assert particle_order(costs) == [("e1", "q"), ("e1", "s"), ("e2", "r")]
 

@@ -34,9 +34,8 @@ check_run_scenes(EXPERIMENTS)
 # the full ones measured); only a job of an experiment never measured asks for the fallback 1000 MB, 60 min.
 COST_TABLE = "results/benchmarks.tsv"
 MEASURED = measured_costs(COST_TABLE)
-# The order the particle jobs start in, from their measured CPU seconds (spmrepro/job_order.py): the cheapest
-# experiment first, within one its settling and then its longest run first; `python bench/schedule.py`
-# replays it with the measured costs.
+# The order the particle jobs start in, from their measured CPU seconds (spmrepro/job_order.py): the longest
+# chain of particle jobs first; `python bench/schedule.py` replays it with the measured costs.
 PARTICLE_PRIORITY = spmrepro.job_order.particle_priorities(particle_costs(EXPERIMENTS))
 # A job's measured wall time may be a cache load's; on a fresh node numba first compiles (bench/engine.py: 44-56 s
 # for everything up to the first step, quiet machine), so the runtime limit adds 5 min for that and a loaded node.
