@@ -265,7 +265,9 @@ def test_residual_scatter_ignores_a_smooth_bowl_and_profile_bins_it():
     rng = np.random.default_rng(1)
     x = np.sort(rng.uniform(-2, 2, 4000))
     res = 0.02 * (x / 2) ** 2 - 0.01 + 1e-4 * rng.standard_normal(x.size)     # a bowl and a 1e-4 scatter
-    scan = Scan(x=x[None], residual=res[None])
+    walls = np.abs(x) > 1.8
+    res[walls] += 0.05 * rng.standard_normal(walls.sum())                      # the wall layer: not scatter
+    scan = Scan(x=x[None], residual=res[None], wall_layer=walls[None].astype(float))
     assert xc._residual_scatter(scan, 0) == pytest.approx(1e-4, rel=0.1)
     edges, profile = xc._residual_profile(scan, 0)
     assert list(edges) == [0.0, 0.5, 1.0, 1.5, 2.0] and profile == sorted(profile)

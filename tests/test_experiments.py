@@ -80,6 +80,20 @@ def test_hydrostatic_profile_is_sech2_for_the_paper_set_up():
     assert p["rho_c"] == pytest.approx(1.0, rel=1e-10)           # quad's tolerance
     m = hydrostatic.run_measures(snap)
     assert m["median_abs_residual_bulk"] < 1e-9 and m["median_abs_residual_walls"] < 1e-9
+    assert m["median_residual_centre"] < 1e-9 and abs(m["median_residual_tails"]) < 1e-9
+
+
+def test_wall_layer_is_the_particles_with_a_mirror_ghost_neighbour():
+    """On a line with uniform h the nearest image is that of the particle beside the wall, at 2.01 for the wall
+    at 2: a particle is in the layer iff 2.01 - |x| < R h (truncated Gaussian: R = 3.1), whatever the others' h."""
+    scene = {"kernel": "truncated-gaussian", "box": {"lo": [-2.0, -0.25], "hi": [2.0, 0.25]}}
+    x = np.stack([np.linspace(-1.99, 1.99, 399), np.zeros(399)], axis=1)
+    h = np.full(399, 0.05)
+    layer = hydrostatic.wall_layer(snapshot(scene, x, h=h))
+    assert np.array_equal(layer, 2.01 - np.abs(x[:, 0]) < 3.1 * 0.05)
+    h[0] = 0.2                                   # the larger h of a pair decides: the partner's reach is x < -1.39
+    layer = hydrostatic.wall_layer(snapshot(scene, x, h=h))
+    assert np.array_equal(layer[:200], x[:200, 0] + 2.0 < 3.1 * 0.2 - 0.01 + 1e-12) and layer[0]
 
 
 def test_blast_map_of_a_uniform_lattice():

@@ -23,7 +23,8 @@ pipeline analyse`); from each data file this module takes the numbers the claims
               Tolerance: one upstream particle spacing, the front's granularity (it moves by whole
               particles), in h or, for the speed, spacing / t
   hydrostatic, every run (xi, beta)
-    centre, tails  the median residual rho/rho_eq - 1 at |x| < 0.25 and 1 < |x| < 1.5 [%]; tolerance one
+    centre, tails  the median residual rho/rho_eq - 1 at |x| < 0.25 and at |x| > 1 outside the wall layer
+              (hydrostatic.wall_layer) [%]; tolerance one
               line width of Fig 10's residual panel at that beta (the rows' tolerance)
   reported and not part of the rule: the momentum the xi term injected, max |p - p_start| / (M u) or / (M c)
   over the run (colliding_flows.py, hydrostatic.py); the isolated wave's peak height against its own linear

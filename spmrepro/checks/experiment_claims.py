@@ -358,10 +358,10 @@ def _residual_line(scan, beta):
 
 
 def _residual_scatter(scan, i):
-    """The particle-to-particle scatter of run i's residual in the bulk (|x| < TAIL[1]): the std of the differences
+    """The particle-to-particle scatter of run i's residual in the bulk (outside the wall layer): the std of the differences
     of neighbours in x over sqrt(2), which a smooth profile (a bowl) does not enter."""
     x, res = scan["x"][i], scan["residual"][i]
-    keep = np.isfinite(x) & np.isfinite(res) & (np.abs(x) < TAIL[1])
+    keep = np.isfinite(x) & np.isfinite(res) & (scan["wall_layer"][i] == 0)
     order = np.argsort(x[keep])
     return float(np.std(np.diff(res[keep][order])) / math.sqrt(2))
 
@@ -388,7 +388,7 @@ def hydrostatic_claims(scan):
     rows, form = [], _form(scan)
     halves = [(i, r) for b in (0.1, 0.01) for i, r in [_find(scan, beta=b, xi=0.5)] if r]
     lw = {b: _residual_line(scan, b) for b in {r["beta"] for r in _runs(scan)}}
-    values = {"xc": CENTRE, "t0": TAIL[0], "t1": TAIL[1]}
+    values = {"xc": CENTRE, "t0": TAIL}
     if halves:
         parts, ok = [], True
         for i, r in halves:
@@ -397,10 +397,11 @@ def hydrostatic_claims(scan):
                            key(b, "tails"): 100 * r["median_residual_tails"],
                            key(b, "walls"): 100 * r["median_abs_residual_walls"],
                            key(b, "bulk"): 100 * r["median_abs_residual_bulk"], key(b, "lw"): 100 * lw[r["beta"]],
+                           key(b, "wl"): r["wall_layer_from"],
                            key(b, "v"): r["v_max"], key(b, "t"): r["t"], key(b, "noise"): 100 * _residual_scatter(scan, i)})
             parts.append(f"beta = {{{b}:g}}: median residual {{{key(b, 'centre')}:+.2f}} % at the centre, "
                          f"{{{key(b, 'tails')}:+.2f}} % in the tails, median |residual| {{{key(b, 'walls')}:.2f}} % "
-                         f"beside the walls ({{{key(b, 'bulk')}:.2f}} % in the bulk; particle scatter "
+                         f"in the wall layer (from |x| = {{{key(b, 'wl')}:.2f}}; {{{key(b, 'bulk')}:.2f}} % in the bulk; particle scatter "
                          f"{{{key(b, 'noise')}:.2f}} %); one line width "
                          f"{{{key(b, 'lw')}:.2f}} %; ended at t = {{{key(b, 't')}:.1f}} with max|v| {{{key(b, 'v')}:.1e}}")
             edges, profile = _residual_profile(scan, i)
@@ -416,7 +417,8 @@ def hydrostatic_claims(scan):
         rows.append(row("hydro-xi-half-correct", "5.3 / Fig 10",
                         "xi = 1/2 reproduces the hydrostatic profile at beta = 0.1 and 0.01, deviating only near the "
                         "walls x = +-2" + form, "rho_eq = sech^2 x, small residual",
-                        "; ".join(parts) + " (centre |x| < {xc:g}, tails {t0:g} < |x| < {t1:g})", values,
+                        "; ".join(parts) + " (centre |x| < {xc:g}, tails |x| > {t0:g} outside the wall layer: the particles "
+                        "with no mirror ghost among their neighbours)", values,
                         "centre and tails within one line width of the residual panel", ok,
                         "'deviating only near the walls': no deviation seen in the bulk, one line width of Fig 10's "
                         "residual panel, which shows every particle of both runs, so its range is that of the xi = 1 "
@@ -427,15 +429,18 @@ def hydrostatic_claims(scan):
         _, r = _find(scan, beta=beta, xi=1.0)
         if r:
             values = {"beta": beta, "centre": 100 * r["median_residual_centre"], "tails": 100 * r["median_residual_tails"],
-                      "xc": CENTRE, "t0": TAIL[0], "t1": TAIL[1], "lw": 100 * lw[beta]}
+                      "xc": CENTRE, "t0": TAIL, "wl": r["wall_layer_from"], "lw": 100 * lw[beta]}
             rows.append(row(f"hydro-b{beta:g}-xi1-broadened", f"5.3 / Fig 10{panel}",
                             f"beta = {beta:g}, xi = 1: the density is underestimated in the centre and overestimated in "
                             "the low-density tails" + form, "centre low, tails high",
                             "beta = {beta:g}: median residual {centre:+.2f} % at the centre (|x| < {xc:g}), "
-                            "{tails:+.2f} % in the tails ({t0:g} < |x| < {t1:g})", values,
+                            "{tails:+.2f} % in the tails (|x| > {t0:g}, outside the wall layer from |x| = {wl:.2f})", values,
                             "centre < -{lw:.2f} %, tails > +{lw:.2f} %",
                             values["centre"] < -values["lw"] and values["tails"] > values["lw"],
-                            "under- and overestimated as Fig 10 shows it: by more than one line width of its residual panel"))
+                            "under- and overestimated as Fig 10 shows it: by more than one line width of its residual "
+                            "panel. The tails are where rho_eq < 0.42 rho_c (|x| > 1), short of the particles the walls "
+                            "act on (a mirror ghost among their neighbours), whose deviation [I15] puts on the boundary "
+                            "condition"))
     _, a = _find(scan, beta=0.1, xi=1.0)
     _, b = _find(scan, beta=0.01, xi=1.0)
     if a and b:
