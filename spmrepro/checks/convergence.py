@@ -267,7 +267,9 @@ def plot(table: dict):
         ax.axvline(table["default"][experiment][axis], color="0.4", ls="--", lw=0.8, label="default")
         ax.set_xscale("log")
         levels = sorted({r[axis] for r in mine})
-        ax.set_xticks(levels, [f"{x:.2g}" for x in levels])
+        powers = np.log10(levels)
+        ax.set_xticks(levels, [f"$10^{{{round(e)}}}$" for e in powers] if np.allclose(powers, np.round(powers))
+                      else [f"{x:.2g}" for x in levels])
         ax.xaxis.set_minor_formatter(NullFormatter())
         if measure == "momentum":
             ax.set_yscale("log")
