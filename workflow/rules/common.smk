@@ -457,10 +457,10 @@ def _level_settled(wildcards):
     return results_path(f"convergence/{wildcards.experiment}/{wildcards.level}/settled-{kernel}.npz")
 
 
-def _particle_ratio(wildcards):
+def _particle_ratio(experiment, level):
     """The resolution's particle count over that of the experiment's runs under `simulate` (the measured ones)."""
-    nx, ny = convergence_levels(wildcards.experiment)[wildcards.level]
-    mx, my = resolved_run_scene(wildcards.experiment, next(iter(experiment_runs(wildcards.experiment))))["particles"]["settled"]["count"]
+    nx, ny = convergence_levels(experiment)[level]
+    mx, my = resolved_run_scene(experiment, next(iter(experiment_runs(experiment))))["particles"]["settled"]["count"]
     return nx * ny / (mx * my)
 
 
@@ -470,17 +470,49 @@ def _particle_ratio(wildcards):
 COST_EXPONENT = {"hydrostatic": 2.0}
 
 
+def convergence_cost(rule_name, experiment, level, key):
+    """(wall s, max RSS MB, CPU s) estimated for a convergence job from the cost table's measurement of the same
+    job at the default resolution, or None; `key` is the run, or the kernel for a settling."""
+    cost = _cost(rule_name, experiment, f"{experiment}.{key}")
+    if not cost:
+        return None
+    ratio = _particle_ratio(experiment, level)
+    scale = ratio ** COST_EXPONENT.get(experiment, 1.5)
+    return cost[0] * scale, cost[1] * max(ratio, 1.0), cost[2] * scale
+
+
+def convergence_costs():
+    """{"<experiment>/<level>": {run or "settle": estimated CPU seconds}} of the convergence study's particle
+    jobs, for spmrepro.job_order: each resolution is ranked as an experiment of its own."""
+    costs = {}
+    for experiment in CONVERGENCE:
+        for level in convergence_levels(experiment):
+            jobs = {run: (convergence_cost("simulate", experiment, level, run) or (0, 0, 0))[2]
+                    for run in convergence_runs(experiment)}
+            jobs[spmrepro.job_order.SETTLE] = sum(
+                (convergence_cost("settle", experiment, level, kernel) or (0, 0, 0))[2]
+                for kernel in {convergence_scene(experiment, level, run)["kernel"] for run in convergence_runs(experiment)})
+            costs[f"{experiment}/{level}"] = jobs
+    return costs
+
+
+def convergence_priority(rule_name):
+    """The rule's job priority from spmrepro.job_order over the convergence study's jobs (CONVERGENCE_PRIORITY,
+    set in convergence.smk): the longest chain first, so the slowest run of the finest resolution starts first."""
+    def priority(wildcards):
+        job = spmrepro.job_order.SETTLE if rule_name == "convergence_settle" else wildcards.run
+        return CONVERGENCE_PRIORITY[(f"{wildcards.experiment}/{wildcards.level}", job)]
+    return priority
+
+
 def convergence_mem_mb(wildcards):
-    cost = _cost("simulate", wildcards.experiment, f"{wildcards.experiment}.{wildcards.run}")
-    return int(1.5 * cost[1] * max(_particle_ratio(wildcards), 1.0) + 100) if cost else 1000
+    cost = convergence_cost("simulate", wildcards.experiment, wildcards.level, wildcards.run)
+    return int(1.5 * cost[1] + 100) if cost else 1000
 
 
 def convergence_runtime(wildcards):
-    cost = _cost("simulate", wildcards.experiment, f"{wildcards.experiment}.{wildcards.run}")
-    if not cost:
-        return 60
-    scale = _particle_ratio(wildcards) ** COST_EXPONENT.get(wildcards.experiment, 1.5)
-    return int((2 * cost[0] * scale + COLD_COMPILE_S) / 60) + 1
+    cost = convergence_cost("simulate", wildcards.experiment, wildcards.level, wildcards.run)
+    return int((2 * cost[0] + COLD_COMPILE_S) / 60) + 1 if cost else 60
 
 
 

@@ -23,6 +23,7 @@ CONVERGENCE_CODE = code(*RUN_CODE, *EXPERIMENT_READ_CODE, "linear/scans.py", "ch
 
 check_convergence_scenes()
 check_tolerance_scenes()
+CONVERGENCE_PRIORITY = spmrepro.job_order.particle_priorities(convergence_costs())
 
 
 rule convergence_settle:
@@ -35,6 +36,7 @@ rule convergence_settle:
         "settle {wildcards.experiment} particles ({wildcards.kernel}, count {wildcards.level}) -> {output}"
     params:
         options=lambda w: set_options(_level_sets(w.experiment, w.level, {"kernel": w.kernel})),
+    priority: convergence_priority("convergence_settle")
     threads: experiment_threads
     log:
         results_path("logs/convergence_settle/{experiment}/{level}/{kernel}.log"),
@@ -62,6 +64,7 @@ rule convergence_simulate:
     params:
         options=lambda w: set_options(_level_sets(w.experiment, w.level, convergence_runs(w.experiment)[w.run])),
         outdir=lambda wildcards, output: str(Path(output.snapshot).parent),
+    priority: convergence_priority("convergence_simulate")
     threads: experiment_threads
     resources:
         mem_mb=convergence_mem_mb,
