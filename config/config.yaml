@@ -184,8 +184,8 @@ lattices:                 # beyond the square lattice: docs/explanation/lattices
     k_min: 0.002
     n_k: 400
 density_tolerance:        # the variable-h runs above at several h-iteration tolerances: `snakemake --cores 2 density_tolerance`, not part of `all`
-  isolated_wave:          # Fig 8's variable-h runs (with constant h the iteration does not run); to 1e-7: the xi = 1
-    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]   # train's front moves until 1e-6 (docs/how-to/convergence.md)
+  isolated_wave:          # Fig 8's variable-h runs (with constant h the iteration does not run); to 1e-8, one beyond the
+    tolerances: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7, 1.0e-8]   # scene's 1e-7: the xi = 1 fronts move until 1e-7
     sweep: {xi: [1.0, 0.5], kernel: [truncated-gaussian, cubic, quintic], variable_h: [true]}
   colliding_flows:       # to 1e-7, one beyond the default physics.density_tolerance 1e-6
     tolerances: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]

@@ -72,7 +72,8 @@ def test_two_shock_solution():
 
 
 def test_hydrostatic_profile_is_sech2_for_the_paper_set_up():
-    scene = {"box": {"lo": [-2.0, -0.25], "hi": [2.0, 0.25]}, "initial": {"density": math.tanh(2) / 2},
+    scene = {"box": {"lo": [-2.0, -0.25], "hi": [2.0, 0.25], "boundary": ["wall", "periodic"]},
+             "initial": {"density": math.tanh(2) / 2},
              "physics": {"gravity": {"g0": 2.0, "scale": 1.0}, "eos": {"kind": "isothermal", "sound_speed": 1.0}}}
     x = np.stack([np.linspace(-1.99, 1.99, 4001), np.zeros(4001)], axis=1)
     snap = snapshot(scene, x, rho=1.0 / np.cosh(x[:, 0]) ** 2)
@@ -86,7 +87,8 @@ def test_hydrostatic_profile_is_sech2_for_the_paper_set_up():
 def test_wall_layer_is_the_particles_with_a_mirror_ghost_neighbour():
     """On a line with uniform h the nearest image is that of the particle beside the wall, at 2.01 for the wall
     at 2: a particle is in the layer iff 2.01 - |x| < R h (truncated Gaussian: R = 3.1), whatever the others' h."""
-    scene = {"kernel": "truncated-gaussian", "box": {"lo": [-2.0, -0.25], "hi": [2.0, 0.25]}}
+    scene = {"kernel": "truncated-gaussian",
+             "box": {"lo": [-2.0, -0.25], "hi": [2.0, 0.25], "boundary": ["wall", "periodic"]}}
     x = np.stack([np.linspace(-1.99, 1.99, 399), np.zeros(399)], axis=1)
     h = np.full(399, 0.05)
     layer = hydrostatic.wall_layer(snapshot(scene, x, h=h))
@@ -145,7 +147,7 @@ def test_fig09_fig10_fig11_from_synthetic_runs(tmp_path):
         for xi in (1.0, 0.5):
             scene = {"initial": {"left": {"velocity": [3.75, 0]}, "magnetic_field": {"beta": beta}}, "physics": {"xi": xi}}
             flows.append(snapshot(scene, xs, rho=colliding_flows.exact_density(xs[:, 0], 0.2, 3.75), t=0.2))
-            hscene = {"box": {"lo": [-2.0, -0.25], "hi": [2.0, 0.25]}, "initial": {"density": math.tanh(2) / 2,
+            hscene = {"box": {"lo": [-2.0, -0.25], "hi": [2.0, 0.25], "boundary": ["wall", "periodic"]}, "initial": {"density": math.tanh(2) / 2,
                       "magnetic_field": {"beta": beta}}, "physics": {"xi": xi, "gravity": {"g0": 2.0, "scale": 1.0}}}
             hx = xs[np.abs(xs[:, 0]) < 2]
             hydro.append(snapshot(hscene, hx, rho=1 / np.cosh(hx[:, 0]) ** 2, t=3.0))

@@ -135,8 +135,10 @@ def test_the_density_tolerance_is_a_scene_key_the_engine_gets():
     from spmrepro.sim.engine import Physics
 
     cfg = read_scene_yaml(str(ROOT / "config" / "scenes" / "isolated-wave.yaml"))
+    assert build_scene(cfg).physics.density_tolerance == 1e-7                 # Fig 8's scene sets its own
+    del cfg["physics"]["density_tolerance"]
     assert build_scene(cfg).physics.density_tolerance == Physics().density_tolerance == 1e-6
-    tight = build_scene(apply_overrides(cfg, ["physics.density_tolerance=1e-7"]))
-    assert tight.physics.density_tolerance == 1e-7
+    tight = build_scene(apply_overrides(cfg, ["physics.density_tolerance=1e-8"]))
+    assert tight.physics.density_tolerance == 1e-8
     with pytest.raises(InputError, match="physics.density_tolerance"):
         resolve_scene(apply_overrides(cfg, ["physics.density_tolerance=0"]))

@@ -6,6 +6,8 @@
 # Other kernels and xi: --set kernel=cubic --set physics.xi=0.5.
 # Constant h = 1.2 dx, as in the linear analysis and in [CW03]'s pulse test (physics §11.1): with variable h the
 # grad-h scheme itself sends a precursor ahead of this 3.6 dx wide pulse even without a field (physics §12).
+# With variable h (Fig 8's second row) the h iteration stops at |dh|/h < 1e-7: the quintic's xi = 1 front is 0.04
+# ahead at the engine's default 1e-6 and moves less than 1e-6 from 1e-7 to 1e-8 (snakemake density_tolerance).
 name: isolated-wave
 kernel: truncated-gaussian
 h_fact: 1.2
@@ -20,6 +22,7 @@ physics:
   eos: {kind: isothermal, sound_speed: 1.0}
   stress: central
   xi: 1.0
+  density_tolerance: 1.0e-7
 initial:
   density: 1.0
   magnetic_field: {beta: 0.1}

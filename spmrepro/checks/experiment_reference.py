@@ -58,7 +58,8 @@ def expected_entries(scans: dict) -> list[dict]:
         for run in read_measures(scans[name])["runs"]:
             if "digest" not in run or "t_end" not in run:
                 raise InputError(f"data: {name} was made by an older analyse (no run digest or t_end); rebuild it")
-            label = "/".join(f"{k}={run[k]}" for k in ("xi", "beta", "kernel") if run.get(k) is not None)
+            label = "/".join([f"{k}={run[k]}" for k in ("xi", "beta", "kernel") if run.get(k) is not None]
+                             + ["variable-h"] * bool(run.get("variable_h")))
             for measure in measures:
                 out.append({"id": f"{name}/{label}/{run['particles']}p/t_end={_t_end(run)}/{measure}", "experiment": name,
                             "digest": _run_key(run), "measure": measure, "value": float(run[measure])})

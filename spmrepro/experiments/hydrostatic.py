@@ -17,10 +17,15 @@ damps what it injects.
 """
 from __future__ import annotations
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 from scipy.integrate import quad
 
 from ..kernels import get_kernel
+from ..sim.neighbours import make_ghosts
+from ..sim.state import BOUNDARY_KINDS, Box
 from .snapshot import momentum_injected, pad_rows, resolution
 
 CENTRE, TAIL = 0.25, 1.0
@@ -45,34 +50,43 @@ def equilibrium_density(x, p):
 
 
 def wall_layer(snap) -> np.ndarray:
-    """Whether each particle has a mirror ghost among its neighbours: some particle b's image about a wall
-    x = +-L lies within R max(h_a, h_b) of it (the engine's gather-and-scatter criterion, R the kernel's
-    support in units of h; physics §9), the y offset taken to its nearest periodic image."""
+    """Whether each particle has a mirror ghost among its neighbours: the image of some particle b about a wall
+    lies within R max(h_a, h_b) of it (the engine's gather-and-scatter criterion, R the kernel's support in
+    units of h; physics §9). The images are the engine's own (`make_ghosts`), corners included."""
     x, h = snap["x"], snap["h"]
-    lo, hi = (np.asarray(snap.setting(k), float) for k in ("box.lo", "box.hi"))
     reach = get_kernel(snap.kernel).support * h
-    height = hi[1] - lo[1]
-    layer = np.zeros(len(h), bool)
-    for wall in (lo[0], hi[0]):
-        near = np.abs(x[:, 0] - wall) < reach.max()
-        image_x = 2.0 * wall - x[near, 0]
-        dy = x[:, 1, None] - x[near, 1][None, :]
-        dy -= height * np.round(dy / height)
-        r2 = (x[:, 0, None] - image_x[None, :]) ** 2 + dy ** 2
-        layer |= (r2 < np.maximum(reach[:, None], reach[near][None, :]) ** 2).any(axis=1)
-    return layer
+    box = Box(*(tuple(float(v) for v in snap.setting(k)) for k in ("box.lo", "box.hi")),
+              tuple(BOUNDARY_KINDS[kind] for kind in snap.setting("box.boundary")))
+    ghosts = make_ghosts(x, box, float(reach.max()))
+    mirror = ghosts.flip[:, 0] != 0
+    image, parent = ghosts.x[mirror], ghosts.parent[mirror]
+    r2 = ((x[:, None, :] - image[None, :, :]) ** 2).sum(axis=2)
+    return (r2 < np.maximum(reach[:, None], reach[parent][None, :]) ** 2).any(axis=1)
 
 
-def run_measures(snap) -> dict:
+class Profile(NamedTuple):
+    """One run's density profile against rho_eq: each particle's x, residual rho/rho_eq - 1 and wall-layer flag."""
+
+    params: dict
+    x: np.ndarray
+    residual: np.ndarray
+    walls: np.ndarray
+
+
+def profile(snap) -> Profile:
     p = profile_parameters(snap)
     x = snap["x"][:, 0]
-    residual = snap["rho"] / equilibrium_density(x, p) - 1.0
+    return Profile(p, x, snap["rho"] / equilibrium_density(x, p) - 1.0, wall_layer(snap))
+
+
+def run_measures(snap, prof: Profile | None = None) -> dict:
+    """The run's measures (module docstring); `prof`: its `profile`, if already computed."""
+    p, x, residual, walls = prof or profile(snap)
     ax = np.abs(x)
-    walls = wall_layer(snap)
     return {
         "median_abs_residual_bulk": float(np.median(np.abs(residual[~walls]))),
-        "median_abs_residual_walls": float(np.median(np.abs(residual[walls]))),
-        "wall_layer_from": float(ax[walls].min()),
+        "median_abs_residual_walls": float(np.median(np.abs(residual[walls]))) if walls.any() else math.nan,
+        "wall_layer_from": float(ax[walls].min()) if walls.any() else math.nan,
         "median_residual_centre": float(np.median(residual[ax < CENTRE])),
         "median_residual_tails": float(np.median(residual[(ax > TAIL) & ~walls])),
         "v_max": float(np.sqrt((snap["v"] ** 2).sum(axis=1)).max()),
@@ -85,13 +99,12 @@ def reduce(snapshots):
     """Figure-data for Fig 10: every particle's (x, rho, residual, 1 in the wall layer else 0), per run, and rho_eq."""
     runs, xs, rhos, res, walls = [], [], [], [], []
     for snap in snapshots:
-        p = profile_parameters(snap)
-        x = snap["x"][:, 0]
-        xs.append(x)
+        prof = profile(snap)
+        xs.append(prof.x)
         rhos.append(snap["rho"])
-        res.append(snap["rho"] / equilibrium_density(x, p) - 1.0)
-        walls.append(wall_layer(snap))
-        runs.append({**snap.describe(), **run_measures(snap)})
+        res.append(prof.residual)
+        walls.append(prof.walls)
+        runs.append({**snap.describe(), **run_measures(snap, prof)})
     p = profile_parameters(snapshots[0])
     x_eq = np.linspace(-p["half_width"], p["half_width"], 801)
     arrays = {"x": pad_rows(xs), "rho": pad_rows(rhos), "residual": pad_rows(res), "wall_layer": pad_rows(walls), "x_eq": x_eq, "rho_eq": equilibrium_density(x_eq, p)}
