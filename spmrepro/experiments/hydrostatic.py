@@ -25,7 +25,6 @@ from scipy.integrate import quad
 
 from ..kernels import get_kernel
 from ..sim.neighbours import make_ghosts
-from ..sim.state import BOUNDARY_KINDS, Box
 from .snapshot import momentum_injected, pad_rows, resolution
 
 CENTRE, TAIL = 0.25, 1.0
@@ -55,9 +54,7 @@ def wall_layer(snap) -> np.ndarray:
     units of h; physics §9). The images are the engine's own (`make_ghosts`), corners included."""
     x, h = snap["x"], snap["h"]
     reach = get_kernel(snap.kernel).support * h
-    box = Box(*(tuple(float(v) for v in snap.setting(k)) for k in ("box.lo", "box.hi")),
-              tuple(BOUNDARY_KINDS[kind] for kind in snap.setting("box.boundary")))
-    ghosts = make_ghosts(x, box, float(reach.max()))
+    ghosts = make_ghosts(x, snap.box, float(reach.max()))
     mirror = ghosts.flip[:, 0] != 0
     image, parent = ghosts.x[mirror], ghosts.parent[mirror]
     r2 = ((x[:, None, :] - image[None, :, :]) ** 2).sum(axis=2)

@@ -40,6 +40,13 @@ class Snapshot(dict):
         return node
 
     @property
+    def box(self):
+        """The run's Box, as the engine reads it from the resolved scene (spmrepro.sim.scene)."""
+        from ..sim.scene import _box, fill_defaults
+
+        return _box(fill_defaults(self.scene))
+
+    @property
     def xi(self) -> float:
         return float(self.setting("physics.xi"))
 
