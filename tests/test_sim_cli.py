@@ -75,7 +75,12 @@ def test_resume_continues_bit_for_bit(tmp_path):
     result = simulate(write_scene(tmp_path, SCENE), "-o", interrupted, "--resume")
     assert result.exit_code == 0, result.output
     with np.load(straight / "snapshot.npz") as a, np.load(interrupted / "snapshot.npz") as b:
-        for key in ("x", "v", "B", "u", "psi", "h", "history_e_total"):
+        for key in ("x", "v", "B", "u", "psi", "h"):
+            np.testing.assert_array_equal(a[key], b[key])
+        history = sorted(k for k in a.files if k.startswith("history_"))
+        assert history and history == sorted(k for k in b.files if k.startswith("history_"))
+        for key in history:
+            assert a[key].dtype == b[key].dtype, key
             np.testing.assert_array_equal(a[key], b[key])
 
 

@@ -208,9 +208,8 @@ def _read_checkpoint(path: Path, digest: str):
         for name in ("c_h", "neighbours"):
             setattr(rates, name, float(getattr(rates, name)))
         rates.density_iterations = int(rates.density_iterations)
-        keys = [k[len("history_"):] for k in data.files if k.startswith("history_")]
-        n = len(data[f"history_{keys[0]}"]) if keys else 0
-        history = [{k: data[f"history_{k}"][i].item() for k in keys} for i in range(n)]
+        columns = {k[len("history_"):]: data[k].tolist() for k in data.files if k.startswith("history_")}
+        history = [dict(zip(columns, row)) for row in zip(*columns.values())]
     return state, rates, history
 
 
