@@ -135,8 +135,7 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
   colliding_flows:        # Fig 9: v_x = +-3.75, settled particles, riemann + cleaning, t = 0.2
     scene: config/scenes/colliding-flows.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
-    # mean spacing 0.0125 (the scene file's 0.005 takes 6.25x the particles and 2.5x the steps; physics §12)
-    set: {particles.settled.count: [560, 10]}
+    # the scene file's mean spacing 0.005 (1400 x 25): the convergence study's rule (docs/how-to/convergence.md)
   hydrostatic:            # Fig 10: g_x = -2 tanh x, walls, drag, until max|v| < 1e-3
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
@@ -152,7 +151,7 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
     sweep: {xi: [1.0, 0.5]}
     threads: 1
 convergence:              # the runs above at several resolutions: `snakemake --cores 2 convergence`, not part of `all`
-  colliding_flows:        # particles.settled.count of each: mean spacing 0.025, 0.0125 (the default above), 0.0083, 0.005
+  colliding_flows:        # particles.settled.count of each: mean spacing 0.025, 0.0125, 0.0083, 0.005 (the default above)
     counts: [[280, 5], [560, 10], [840, 15], [1400, 25]]
   hydrostatic:            # mean spacing 0.08, 0.04 (the default above), 0.028, 0.02
     counts: [[50, 6], [100, 12], [140, 18], [200, 25]]
