@@ -282,3 +282,16 @@ def test_front_pixels_mark_a_step_and_its_neighbours():
     front = xc._front_pixels(m, 1.0, 1)
     assert front[9:11].all() and not front[1:9].any() and not front[11:19].any()
     assert front[0].all() and front[19].all()                       # the box is periodic: the step wraps round
+
+
+def test_an_upstream_disturbance_is_one_fig9_could_show():
+    """The colliding flows' rows count a disturbance ahead of the shock when its 5 % front is beyond 4 h and it
+    deviates there by more than one line width of Fig 9's density axis (0 to rho_2 = 16: 16 %)."""
+    from spmrepro.checks import experiment_claims as xc
+
+    run = {"disturbance_x": 0.05 + 4.5 * 0.006, "shock_x_exact": 0.05, "h_upstream": 0.006,
+           "plateau_exact": 16.0, "inflow_density": 1.0}
+    assert xc._visible_line(run) == pytest.approx(0.16)
+    assert not xc._upstream({**run, "ahead_deviation": 0.058})     # a dip the paper's eye could not see
+    assert xc._upstream({**run, "ahead_deviation": 0.57})          # a train it saw
+    assert not xc._upstream({**run, "disturbance_x": 0.05 + 3.5 * 0.006, "ahead_deviation": 0.57})

@@ -69,6 +69,22 @@ def test_two_shock_solution():
     assert abs(m["disturbance_x_left"] - 0.05) <= spacing and abs(m["disturbance_x_right"] - 0.05) <= spacing
     assert m["disturbance_x"] == max(m["disturbance_x_left"], m["disturbance_x_right"])
     assert abs(m["disturbance_speed"] - 4.0) <= spacing / 0.2
+    assert m["ahead_deviation"] == 0.0 and m["inflow_density"] == 1.0
+
+
+def test_a_dip_ahead_of_the_shock_is_measured_beyond_four_h_only():
+    """ahead_deviation: the largest |rho/rho_1 - 1| more than AHEAD_H upstream h (h = 0.01) ahead of the exact
+    shock at 0.05; a dip inside that reach is the shock's own and does not count."""
+    scene = {"initial": {"density": 1.0, "left": {"velocity": [3.75, 0.0]}, "right": {"velocity": [-3.75, 0.0]}},
+             "physics": {"eos": {"kind": "isothermal", "sound_speed": 1.0}}}
+    x = np.stack([np.linspace(-1.5, 1.5, 30001), np.zeros(30001)], axis=1)
+    rho = colliding_flows.exact_density(x[:, 0], 0.2, 3.75)
+    rho[np.abs(x[:, 0] - 0.08) < 0.002] = 0.7                 # 3 h ahead: inside AHEAD_H = 4 h
+    rho[np.abs(x[:, 0] + 0.12) < 0.002] = 0.9                 # 7 h ahead, on the other side
+    m = colliding_flows.run_measures(snapshot(scene, x, rho=rho, t=0.2))
+    assert colliding_flows.AHEAD_H == 4.0
+    assert m["ahead_deviation"] == pytest.approx(0.1, rel=1e-12)
+    assert m["disturbance_x"] == pytest.approx(0.122, abs=1e-4)
 
 
 def test_hydrostatic_profile_is_sech2_for_the_paper_set_up():

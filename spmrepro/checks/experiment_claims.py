@@ -8,6 +8,8 @@ and, for the shock fronts, the reach of the kernel. The plotted ranges are those
   Fig 8   x from the pulse's centre to 2.5 c t beyond it, dv_x from 0 to 1.05 A/2;
   Fig 10  the residual of every particle of both runs of a panel (the xi = 1 run sets the range);
   Fig 11  the density of both maps (colour range min to max rho).
+  Fig 9   the density from 0 to rho_2 = 16 rho_1: one line width is 0.16 rho_1, the smallest disturbance
+          ahead of a shock the paper could see.
 Measured noise where it is cheap: the plateau mean's standard error (particle scatter) and the difference of
 the two sides' shock fronts (two samples of the settled particles); the hydrostatic residual's scatter from
 particle to particle; the blast's disorder measures' sampling error (a quarter of the particles is
@@ -23,14 +25,14 @@ import math
 import numpy as np
 
 from ..errors import InputError
-from ..experiments.colliding_flows import DISTURBANCE_LEVEL
+from ..experiments.colliding_flows import AHEAD_H, DISTURBANCE_LEVEL
 from ..experiments.hydrostatic import CENTRE, TAIL
 from ..experiments.isolated_wave import REACH_LEVEL
 from ..experiments.snapshot import read_measures
 from .claims import COLOUR_STEP, LINE, SEEN_LINES, SHORT, finding, key, row
 
 PRECURSOR_WIDTHS = 3.0
-SHOCK_TOL, UPSTREAM_H = 0.02, 4.0
+SHOCK_TOL, UPSTREAM_H = 0.02, AHEAD_H
 MAP_SIMILAR, PAIRED_TOL, ASYMMETRY_TOL, DIVB_TOL = 0.1, 0.01, 1e-6, 1e-2
 FRONT_LEVELS = (0.1, 0.2)
 
@@ -237,15 +239,24 @@ def _offset_h(run, side=""):
     return (run["disturbance_x" + (f"_{side}" if side else "")] - run["shock_x_exact"]) / run["h_upstream"]
 
 
+def _visible_line(run):
+    """One line width of Fig 9's density axis, 0 to rho_2, in units of rho_1: the smallest density deviation the
+    paper's eye could see."""
+    return LINE * run["plateau_exact"] / run["inflow_density"]
+
+
 def _upstream(run):
-    """A disturbance the collision sent upstream faster than the shock: beyond 4 h of the exact shock (either side)."""
-    return _offset_h(run) > UPSTREAM_H
+    """A disturbance the collision sent upstream, as the paper could see it: the 5 % front beyond 4 h of the exact
+    shock (either side), and a deviation there larger than one line width of Fig 9's density axis."""
+    return _offset_h(run) > UPSTREAM_H and run["ahead_deviation"] > _visible_line(run)
 
 
 FRONT_BASIS = ("4 h: the front of a shock with no waves ahead of it. The slab at "
                   "16 raises an upstream particle's density by 5 % while 1/300 of its kernel's weight lies on the slab, "
                   "out to 1.9 h from it for W_tG; plus one upstream particle spacing (0.83 h, the front's granularity) "
-                  "and about one h of shock width. Noise: the two sides' fronts, two samples of the settled particles; "
+                  "and about one h of shock width. 16 %: one line width of Fig 9's density axis (0 to 16), the "
+                  "smallest deviation the paper's eye could see; a smaller one ahead of the shock is a finding "
+                  "(row collide-b0.1-xi1-front). Noise: the two sides' fronts, two samples of the settled particles; "
                   "the change with resolution: `snakemake --cores 2 convergence` (results/convergence.csv)")
 
 
@@ -262,6 +273,30 @@ def _upstream_prediction(upstream, run):
     return float(upstream["max_compressible_phase_velocity"][hit[0]]), float(upstream["k_at_max"][hit[0]])
 
 
+def _shock_front_finding(scan, form):
+    """A finding row: at beta = 0.1, how far ahead of the exact shock each xi's 5 % front and its largest
+    deviation beyond 4 h lie (xi = 1's shock carries a density dip ahead of it, below Fig 9a's line width)."""
+    runs = [r for xi in (1.0, 0.5) if (r := _find(scan, beta=0.1, xi=xi)[1])]
+    if not runs:
+        return []
+    values, parts = {"level": 100 * DISTURBANCE_LEVEL, "ahead_h": UPSTREAM_H, "seen": 100 * _visible_line(runs[0])}, []
+    for r in runs:
+        tag = key("xi", r["xi"])
+        values.update({tag: r["xi"], key(tag, "hl"): _offset_h(r, "left"), key(tag, "hr"): _offset_h(r, "right"),
+                       key(tag, "ahead"): 100 * r["ahead_deviation"]})
+        parts.append(f"xi = {{{tag}:g}}: {{level:g}} % fronts {{{key(tag, 'hl')}:.2f}} h and {{{key(tag, 'hr')}:.2f}} h "
+                     f"ahead of the exact shock, largest deviation beyond {{ahead_h:g}} h {{{key(tag, 'ahead')}:.1f}} %")
+    return [finding("collide-b0.1-xi1-front", "5.2 / Fig 9a",
+                    "The paper does not describe the shock's own profile: at beta = 0.1 the xi = 1 shock carries a "
+                    "density dip ahead of it" + form, "not stated",
+                    "; ".join(parts) + " (one line width of Fig 9a's density axis: {seen:g} %)", values,
+                    "a finding: ahead of the xi = 1 shock the density dips by several per cent a few h ahead of it, "
+                    "below one line width of Fig 9a's density axis, so the paper's eye could not see it (row "
+                    "collide-b0.1-both judges at that width); the dip keeps its distance in units of h at every "
+                    "resolution of the convergence study, a profile moving with the shock rather than a wave sent "
+                    "upstream (docs/explanation/physics.md, section 12)")]
+
+
 def colliding_flows_claims(scan, upstream=None):
     """Fig 9's rows; `upstream`, the linear job upstream_variable_h, gives the fastest-signal prediction of the
     runs' own scheme (variable h) beside Fig 7's constant-h c_a/2."""
@@ -272,39 +307,43 @@ def colliding_flows_claims(scan, upstream=None):
         if not runs:
             continue
         values, parts = {"beta": beta, "u": runs[0]["inflow_speed"], "ca_half": runs[0]["alfven_speed"] / 2,
-                         "level": 100 * DISTURBANCE_LEVEL}, []
+                         "level": 100 * DISTURBANCE_LEVEL, "ahead_h": UPSTREAM_H}, []
         for r in runs:
             tag = key("xi", r["xi"])
             values.update({tag: r["xi"], key(tag, "mean"): r["plateau_mean"], key(tag, "std"): r["plateau_std"],
                            key(tag, "sem"): r["plateau_std"] / math.sqrt(r["plateau_particles"]),
                            key(tag, "dev"): 100 * (r["plateau_mean"] / r["plateau_exact"] - 1),
                            key(tag, "speed"): r["disturbance_speed"], key(tag, "hl"): _offset_h(r, "left"),
-                           key(tag, "hr"): _offset_h(r, "right")})
+                           key(tag, "hr"): _offset_h(r, "right"), key(tag, "ahead"): 100 * r["ahead_deviation"]})
             parts.append(f"xi = {{{tag}:g}}: plateau {{{key(tag, 'mean')}:.2f}} +- {{{key(tag, 'std')}:.2f}} "
                          f"(mean's standard error {{{key(tag, 'sem')}:.3f}}), {{{key(tag, 'dev')}:+.2f}} %; {{level:g}} % "
                          f"fronts {{{key(tag, 'hl')}:.2f}} h and {{{key(tag, 'hr')}:.2f}} h ahead of the exact shock on "
-                         f"the two sides (fastest signal {{{key(tag, 'speed')}:.2f}})")
+                         f"the two sides (fastest signal {{{key(tag, 'speed')}:.2f}}), largest deviation beyond "
+                         f"{{ahead_h:g}} h {{{key(tag, 'ahead')}:.1f}} %")
         ok = all(abs(r["plateau_mean"] / r["plateau_exact"] - 1) <= SHOCK_TOL and not _upstream(r) for r in runs)
         rows.append(row(rid, section, f"beta = {beta:g}, " + ("both xi" if len(runs) > 1 else "xi = 1/2")
                         + ": the shocked density agrees with the exact solution, no upstream disturbance" + form,
                         "rho_2 = 16 (within 2 % at beta = 0.01, xi = 1/2)",
                         "beta = {beta:g} (c_a/2 = {ca_half:.2f} against the inflow {u:.2f}): " + "; ".join(parts), values,
-                        f"|plateau/rho_2 - 1| <= {100 * SHOCK_TOL:g} %; front within {UPSTREAM_H:g} h of the exact shock",
-                        ok, "2 %: the paper's number (sec 5.2). " + FRONT_BASIS))
+                        f"|plateau/rho_2 - 1| <= {100 * SHOCK_TOL:g} %; no deviation beyond {100 * _visible_line(runs[0]):g} % "
+                        f"more than {UPSTREAM_H:g} h ahead of the exact shock", ok, "2 %: the paper's number (sec 5.2). " + FRONT_BASIS))
+    rows += _shock_front_finding(scan, form)
     _, r = _find(scan, beta=0.01, xi=1.0)
     if r:
         values = {"speed": r["disturbance_speed"], "x": r["disturbance_x"], "mean": r["plateau_mean"],
                   "ca": r["alfven_speed"], "ca_half": r["alfven_speed"] / 2, "u": r["inflow_speed"],
-                  "shock": r["shock_speed_upstream_frame"], "hl": _offset_h(r, "left"), "hr": _offset_h(r, "right")}
+                  "shock": r["shock_speed_upstream_frame"], "hl": _offset_h(r, "left"), "hr": _offset_h(r, "right"),
+                  "ahead": 100 * r["ahead_deviation"], "ahead_h": UPSTREAM_H}
         rows.append(row("collide-b0.01-xi1-upstream", "5.2 / Fig 9b",
                         "beta = 0.01, xi = 1: the shock fronts broaden and small waves propagate upstream faster than "
                         "the converging velocity 3.75 (up to ~ c_a/2 ~ 7, Fig 7)" + form,
                         "upstream signal speed > 3.75, ~ c_a/2",
                         "fastest upstream signal {speed:.2f} relative to the inflow u = {u:.2f} (reaches |x| = {x:.3f}, "
                         "{hl:.1f} h and {hr:.1f} h ahead of the exact shock on the two sides; the shock alone: {shock:.2f}); "
-                        "c_a/2 = {ca_half:.2f}; "
+                        "c_a/2 = {ca_half:.2f}; largest deviation beyond {ahead_h:g} h {ahead:.0f} %; "
                         "plateau {mean:.2f}", values,
-                        f"front beyond {UPSTREAM_H:g} h of the exact shock", _upstream(r), FRONT_BASIS))
+                        f"front beyond {UPSTREAM_H:g} h of the exact shock, deviating there by more than "
+                        f"{100 * _visible_line(r):g} %", _upstream(r), FRONT_BASIS))
         predicted = None if upstream is None else _upstream_prediction(upstream, r)
         if predicted is not None:
             values = {"speed": r["disturbance_speed"], "pred": predicted[0], "k": predicted[1],
@@ -540,7 +579,7 @@ LINEAR_INPUTS = {"colliding_flows": {"upstream": "upstream_variable_h"}}
 # measures the rows read that older data files lack (a data file made before the analysis measured them)
 NEEDED = {"isolated_wave": ("fwhm", "fwhm_exact", "variable_h", "peak_x_linear"),
           "colliding_flows": ("disturbance_x_left", "disturbance_x_right", "variable_h", "momentum_max",
-                              "settled_count"),
+                              "settled_count", "ahead_deviation", "inflow_density"),
           "hydrostatic": ("variable_h", "momentum_max", "settled_count"), "blast_wave": ("variable_h",)}
 
 

@@ -12,6 +12,12 @@ Measures per run (the analysis window is |x| < 1; the scene's periodic seam lies
   disturbance_x_left, _right  the same on each side (x < 0, x > 0): the two fronts are two samples of the
                               settled particles, so their difference measures the front's noise
   h_upstream                  median h of the upstream particles (0.5 < |x| < 1), the resolution scale
+  ahead_deviation             the largest |rho/rho_1 - 1| more than AHEAD_H upstream h ahead of the exact shock
+                              (|x| > V t + AHEAD_H h_upstream, |x| < 1): how large a disturbance runs ahead of
+                              the shock's own profile. AHEAD_H = 4: a sharp slab at 16 raises an upstream
+                              particle's density by 5 % out to 1.9 h (W_tG: 1/300 of its kernel's weight on the
+                              slab), plus one upstream spacing (0.83 h, the granularity) and about one h of
+                              shock width
   disturbance_speed           disturbance_x / t + u: the speed, relative to the inflowing gas, of the fastest
                               signal the collision sent upstream. The shock alone gives u + V = 4; [I15] finds
                               waves faster than u = 3.75 against the flow for xi = 1 at beta = 0.01, and the
@@ -33,6 +39,7 @@ from .snapshot import momentum_injected, pad_rows, resolution
 WINDOW = 1.0
 PLATEAU_HALF_WIDTH = 0.03
 DISTURBANCE_LEVEL = 0.05
+AHEAD_H = 4.0
 
 
 def shock_speed(u: float, c: float = 1.0) -> float:
@@ -65,6 +72,8 @@ def run_measures(snap) -> dict:
     V = shock_speed(u, c)
     B = snap["B"]
     b2 = float(np.median((B * B).sum(axis=1)))
+    h_upstream = float(np.median(snap["h"][(np.abs(x) > 0.5 * WINDOW) & (np.abs(x) < WINDOW)]))
+    ahead = (np.abs(x) > V * snap.t + AHEAD_H * h_upstream) & (np.abs(x) < WINDOW)
     return {
         "plateau_mean": float(plateau.mean()) if plateau.size else float("nan"),
         "plateau_std": float(plateau.std()) if plateau.size else float("nan"),
@@ -75,8 +84,9 @@ def run_measures(snap) -> dict:
         "disturbance_speed": dist_x / snap.t + u,
         "shock_speed_upstream_frame": u + V,
         "alfven_speed": math.sqrt(b2 / (4 * math.pi * rho1)),
-        "h_upstream": float(np.median(snap["h"][(np.abs(x) > 0.5 * WINDOW) & (np.abs(x) < WINDOW)])),
-        "inflow_speed": u, "t": snap.t, **resolution(snap), **momentum_injected(snap, u),
+        "h_upstream": h_upstream,
+        "ahead_deviation": float(np.abs(rho[ahead] / rho1 - 1.0).max()) if ahead.any() else 0.0,
+        "inflow_speed": u, "inflow_density": rho1, "t": snap.t, **resolution(snap), **momentum_injected(snap, u),
     }
 
 
