@@ -76,8 +76,7 @@ def field_map(snap, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     from .blast_wave import sph_map
 
     values = field_values(snap, name)
-    lo, length = _box(snap)
-    shape = _grid_shape(snap, length)
+    shape = _grid_shape(snap, snap.box.length)
     if name == "rho":
         return sph_map(snap, None, shape)
     if FIELDS[name].components == "vector":
@@ -85,11 +84,6 @@ def field_map(snap, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         _, _, b = sph_map(snap, values[:, 1], shape)
         return gx, gy, np.hypot(a, b)
     return sph_map(snap, values, shape)
-
-
-def _box(snap) -> tuple[np.ndarray, np.ndarray]:
-    lo = np.array(snap.setting("box.lo"), float)
-    return lo, np.array(snap.setting("box.hi"), float) - lo
 
 
 def draw(snapshot, output, field: str = "rho", map: bool = False) -> Path:
@@ -105,7 +99,8 @@ def draw(snapshot, output, field: str = "rho", map: bool = False) -> Path:
         raise InputError(f"--field: {field!r} is not one of {', '.join(FIELDS)}")
     snap = load_snapshot(snapshot)
     spec = FIELDS[field]
-    lo, length = _box(snap)
+    box = snap.box
+    lo, length = np.array(box.lo, float), box.length
     ratio = length[0] / length[1]
     to_scale = 1.0 / MAX_ASPECT <= ratio <= MAX_ASPECT
     shown = min(max(ratio, 1.0 / MAX_ASPECT), MAX_ASPECT)

@@ -95,14 +95,14 @@ def run_measures(snap, prof: Profile | None = None) -> dict:
 def reduce(snapshots):
     """Figure-data for Fig 10: every particle's (x, rho, residual, 1 in the wall layer else 0), per run, and rho_eq."""
     runs, xs, rhos, res, walls = [], [], [], [], []
-    for snap in snapshots:
-        prof = profile(snap)
+    profiles = [profile(snap) for snap in snapshots]
+    for snap, prof in zip(snapshots, profiles):
         xs.append(prof.x)
         rhos.append(snap["rho"])
         res.append(prof.residual)
         walls.append(prof.walls)
         runs.append({**snap.describe(), **run_measures(snap, prof)})
-    p = profile_parameters(snapshots[0])
+    p = profiles[0].params
     x_eq = np.linspace(-p["half_width"], p["half_width"], 801)
     arrays = {"x": pad_rows(xs), "rho": pad_rows(rhos), "residual": pad_rows(res), "wall_layer": pad_rows(walls), "x_eq": x_eq, "rho_eq": equilibrium_density(x_eq, p)}
     return {"kind": "hydrostatic", **p}, arrays, {"runs": runs}
