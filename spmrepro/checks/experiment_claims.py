@@ -32,7 +32,7 @@ from ..experiments.snapshot import read_measures
 from .claims import COLOUR_STEP, LINE, SEEN_LINES, SHORT, finding, key, row
 
 PRECURSOR_WIDTHS = 3.0
-SHOCK_TOL, UPSTREAM_H = 0.02, AHEAD_H
+SHOCK_TOL = 0.02
 MAP_SIMILAR, PAIRED_TOL, ASYMMETRY_TOL, DIVB_TOL = 0.1, 0.01, 1e-6, 1e-2
 FRONT_LEVELS = (0.1, 0.2)
 
@@ -248,7 +248,7 @@ def _visible_line(run):
 def _upstream(run):
     """A disturbance the collision sent upstream, as the paper could see it: the 5 % front beyond 4 h of the exact
     shock (either side), and a deviation there larger than one line width of Fig 9's density axis."""
-    return _offset_h(run) > UPSTREAM_H and run["ahead_deviation"] > _visible_line(run)
+    return _offset_h(run) > AHEAD_H and run["ahead_deviation"] > _visible_line(run)
 
 
 FRONT_BASIS = ("4 h: the front of a shock with no waves ahead of it. The slab at "
@@ -279,7 +279,7 @@ def _shock_front_finding(scan, form):
     runs = [r for xi in (1.0, 0.5) if (r := _find(scan, beta=0.1, xi=xi)[1])]
     if not runs:
         return []
-    values, parts = {"level": 100 * DISTURBANCE_LEVEL, "ahead_h": UPSTREAM_H, "seen": 100 * _visible_line(runs[0])}, []
+    values, parts = {"level": 100 * DISTURBANCE_LEVEL, "ahead_h": AHEAD_H, "seen": 100 * _visible_line(runs[0])}, []
     for r in runs:
         tag = key("xi", r["xi"])
         values.update({tag: r["xi"], key(tag, "hl"): _offset_h(r, "left"), key(tag, "hr"): _offset_h(r, "right"),
@@ -307,7 +307,7 @@ def colliding_flows_claims(scan, upstream=None):
         if not runs:
             continue
         values, parts = {"beta": beta, "u": runs[0]["inflow_speed"], "ca_half": runs[0]["alfven_speed"] / 2,
-                         "level": 100 * DISTURBANCE_LEVEL, "ahead_h": UPSTREAM_H}, []
+                         "level": 100 * DISTURBANCE_LEVEL, "ahead_h": AHEAD_H}, []
         for r in runs:
             tag = key("xi", r["xi"])
             values.update({tag: r["xi"], key(tag, "mean"): r["plateau_mean"], key(tag, "std"): r["plateau_std"],
@@ -326,14 +326,14 @@ def colliding_flows_claims(scan, upstream=None):
                         "rho_2 = 16 (within 2 % at beta = 0.01, xi = 1/2)",
                         "beta = {beta:g} (c_a/2 = {ca_half:.2f} against the inflow {u:.2f}): " + "; ".join(parts), values,
                         f"|plateau/rho_2 - 1| <= {100 * SHOCK_TOL:g} %; no deviation beyond {100 * _visible_line(runs[0]):g} % "
-                        f"more than {UPSTREAM_H:g} h ahead of the exact shock", ok, "2 %: the paper's number (sec 5.2). " + FRONT_BASIS))
+                        f"more than {AHEAD_H:g} h ahead of the exact shock", ok, "2 %: the paper's number (sec 5.2). " + FRONT_BASIS))
     rows += _shock_front_finding(scan, form)
     _, r = _find(scan, beta=0.01, xi=1.0)
     if r:
         values = {"speed": r["disturbance_speed"], "x": r["disturbance_x"], "mean": r["plateau_mean"],
                   "ca": r["alfven_speed"], "ca_half": r["alfven_speed"] / 2, "u": r["inflow_speed"],
                   "shock": r["shock_speed_upstream_frame"], "hl": _offset_h(r, "left"), "hr": _offset_h(r, "right"),
-                  "ahead": 100 * r["ahead_deviation"], "ahead_h": UPSTREAM_H}
+                  "ahead": 100 * r["ahead_deviation"], "ahead_h": AHEAD_H}
         rows.append(row("collide-b0.01-xi1-upstream", "5.2 / Fig 9b",
                         "beta = 0.01, xi = 1: the shock fronts broaden and small waves propagate upstream faster than "
                         "the converging velocity 3.75 (up to ~ c_a/2 ~ 7, Fig 7)" + form,
@@ -342,7 +342,7 @@ def colliding_flows_claims(scan, upstream=None):
                         "{hl:.1f} h and {hr:.1f} h ahead of the exact shock on the two sides; the shock alone: {shock:.2f}); "
                         "c_a/2 = {ca_half:.2f}; largest deviation beyond {ahead_h:g} h {ahead:.0f} %; "
                         "plateau {mean:.2f}", values,
-                        f"front beyond {UPSTREAM_H:g} h of the exact shock, deviating there by more than "
+                        f"front beyond {AHEAD_H:g} h of the exact shock, deviating there by more than "
                         f"{100 * _visible_line(r):g} %", _upstream(r), FRONT_BASIS))
         predicted = None if upstream is None else _upstream_prediction(upstream, r)
         if predicted is not None:
