@@ -66,6 +66,8 @@ def main() -> None:
     parser.add_argument("--rows", type=float, nargs="+", default=[1e4, 1e5, 4e5])
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
+    if min(args.rows) < 1 or args.repeats < 1:
+        parser.error("--rows and --repeats must be at least 1")
     e = engine()
     out = {"repeats": args.repeats, "load_average": os.getloadavg()[0], "lengths": []}
     print(f"{'rows':>8} {'MB':>7} {'write s':>8} {'read s':>8} {'read us/row':>12}")

@@ -251,13 +251,22 @@ def _upstream(run):
     return _offset_h(run) > AHEAD_H and run["ahead_deviation"] > _visible_line(run)
 
 
-FRONT_BASIS = ("4 h: the front of a shock with no waves ahead of it. The slab at "
-                  "16 raises an upstream particle's density by 5 % while 1/300 of its kernel's weight lies on the slab, "
-                  "out to 1.9 h from it for W_tG; plus one upstream particle spacing (0.83 h, the front's granularity) "
-                  "and about one h of shock width. 16 %: one line width of Fig 9's density axis (0 to 16), the "
-                  "smallest deviation the paper's eye could see; a smaller one ahead of the shock is a finding "
-                  "(row collide-b0.1-xi1-front). Noise: the two sides' fronts, two samples of the settled particles; "
-                  "the change with resolution: `snakemake --cores 2 convergence` (results/convergence.csv)")
+def _front_basis(run):
+    """The basis of the colliding-flow rows' upstream criterion: the 4 h bound and Fig 9's line width."""
+    return ("4 h: the front of a shock with no waves ahead of it. The slab at "
+            f"{run['plateau_exact']:g} raises an upstream particle's density by 5 % while 1/300 of its kernel's weight "
+            "lies on the slab, out to 1.9 h from it for W_tG; plus one upstream particle spacing (0.83 h, the front's "
+            f"granularity) and about one h of shock width. {100 * _visible_line(run):g} %: one line width of Fig 9's "
+            f"density axis (0 to {run['plateau_exact']:g}), the smallest deviation the paper's eye could see; a smaller "
+            "one ahead of the shock is a finding (row collide-b0.1-xi1-front). Noise: the two sides' fronts, two "
+            "samples of the settled particles; the change with resolution: `snakemake --cores 2 convergence` "
+            "(results/convergence.csv)")
+
+
+def _front_values(run, tag):
+    """The 5 % fronts on the two sides and the largest deviation beyond 4 h of one run, as row values under `tag`."""
+    return {tag: run["xi"], key(tag, "hl"): _offset_h(run, "left"), key(tag, "hr"): _offset_h(run, "right"),
+            key(tag, "ahead"): 100 * run["ahead_deviation"]}
 
 
 def _upstream_prediction(upstream, run):
@@ -282,8 +291,7 @@ def _shock_front_finding(scan, form):
     values, parts = {"level": 100 * DISTURBANCE_LEVEL, "ahead_h": AHEAD_H, "seen": 100 * _visible_line(runs[0])}, []
     for r in runs:
         tag = key("xi", r["xi"])
-        values.update({tag: r["xi"], key(tag, "hl"): _offset_h(r, "left"), key(tag, "hr"): _offset_h(r, "right"),
-                       key(tag, "ahead"): 100 * r["ahead_deviation"]})
+        values.update(_front_values(r, tag))
         parts.append(f"xi = {{{tag}:g}}: {{level:g}} % fronts {{{key(tag, 'hl')}:.2f}} h and {{{key(tag, 'hr')}:.2f}} h "
                      f"ahead of the exact shock, largest deviation beyond {{ahead_h:g}} h {{{key(tag, 'ahead')}:.1f}} %")
     return [finding("collide-b0.1-xi1-front", "5.2 / Fig 9a",
@@ -310,11 +318,11 @@ def colliding_flows_claims(scan, upstream=None):
                          "level": 100 * DISTURBANCE_LEVEL, "ahead_h": AHEAD_H}, []
         for r in runs:
             tag = key("xi", r["xi"])
-            values.update({tag: r["xi"], key(tag, "mean"): r["plateau_mean"], key(tag, "std"): r["plateau_std"],
+            values.update(_front_values(r, tag))
+            values.update({key(tag, "mean"): r["plateau_mean"], key(tag, "std"): r["plateau_std"],
                            key(tag, "sem"): r["plateau_std"] / math.sqrt(r["plateau_particles"]),
                            key(tag, "dev"): 100 * (r["plateau_mean"] / r["plateau_exact"] - 1),
-                           key(tag, "speed"): r["disturbance_speed"], key(tag, "hl"): _offset_h(r, "left"),
-                           key(tag, "hr"): _offset_h(r, "right"), key(tag, "ahead"): 100 * r["ahead_deviation"]})
+                           key(tag, "speed"): r["disturbance_speed"]})
             parts.append(f"xi = {{{tag}:g}}: plateau {{{key(tag, 'mean')}:.2f}} +- {{{key(tag, 'std')}:.2f}} "
                          f"(mean's standard error {{{key(tag, 'sem')}:.3f}}), {{{key(tag, 'dev')}:+.2f}} %; {{level:g}} % "
                          f"fronts {{{key(tag, 'hl')}:.2f}} h and {{{key(tag, 'hr')}:.2f}} h ahead of the exact shock on "
@@ -326,7 +334,7 @@ def colliding_flows_claims(scan, upstream=None):
                         "rho_2 = 16 (within 2 % at beta = 0.01, xi = 1/2)",
                         "beta = {beta:g} (c_a/2 = {ca_half:.2f} against the inflow {u:.2f}): " + "; ".join(parts), values,
                         f"|plateau/rho_2 - 1| <= {100 * SHOCK_TOL:g} %; no deviation beyond {100 * _visible_line(runs[0]):g} % "
-                        f"more than {AHEAD_H:g} h ahead of the exact shock", ok, "2 %: the paper's number (sec 5.2). " + FRONT_BASIS))
+                        f"more than {AHEAD_H:g} h ahead of the exact shock", ok, "2 %: the paper's number (sec 5.2). " + _front_basis(runs[0])))
     rows += _shock_front_finding(scan, form)
     _, r = _find(scan, beta=0.01, xi=1.0)
     if r:
@@ -343,7 +351,7 @@ def colliding_flows_claims(scan, upstream=None):
                         "c_a/2 = {ca_half:.2f}; largest deviation beyond {ahead_h:g} h {ahead:.0f} %; "
                         "plateau {mean:.2f}", values,
                         f"front beyond {AHEAD_H:g} h of the exact shock, deviating there by more than "
-                        f"{100 * _visible_line(r):g} %", _upstream(r), FRONT_BASIS))
+                        f"{100 * _visible_line(r):g} %", _upstream(r), _front_basis(r)))
         predicted = None if upstream is None else _upstream_prediction(upstream, r)
         if predicted is not None:
             values = {"speed": r["disturbance_speed"], "pred": predicted[0], "k": predicted[1],
