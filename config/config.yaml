@@ -140,12 +140,8 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
     scene: config/scenes/hydrostatic.yaml
     sweep: {xi: [1.0, 0.5], beta: [0.1, 0.01]}
     # Each run ends by the paper's rule, max|v| < 1e-3 (the scene's run.stop_when); the scene's run.t_end = 100
-    # only caps it. The drag (per step) over-damps the relaxation: at this spacing max|v| decays with e-folding
-    # times of 7 to 18 (an exponential fitted to each run's history_v_max over t > 8), so the rule is met near
-    # t ~ 23-28; the drag's rate per unit time, 0.005/dt, grows as the spacing shrinks, and so does the
-    # relaxation time (each run's summary.json says which end it reached).
-    # Mean spacing 0.04 (the scene file's 0.02, 5000 particles, costs ~8x: 4x the particles, 2x the steps)
-    set: {particles.settled.count: [100, 12]}
+    # only caps it (each run's summary.json says which end it reached). The scene file's mean spacing 0.02
+    # (200 x 25): the convergence study's rule (docs/how-to/convergence.md)
   blast_wave:             # Fig 11: adiabatic, t = 0.03, the paper's 512^2 (the scene file's lattice)
     scene: config/scenes/blast-wave.yaml
     sweep: {xi: [1.0, 0.5]}
@@ -153,7 +149,7 @@ simulate:                 # the particle experiments (paper §5, §6.1): scene -
 convergence:              # the runs above at several resolutions: `snakemake --cores 2 convergence`, not part of `all`
   colliding_flows:        # particles.settled.count of each: mean spacing 0.025, 0.0125, 0.0083, 0.005 (the default above)
     counts: [[280, 5], [560, 10], [840, 15], [1400, 25]]
-  hydrostatic:            # mean spacing 0.08, 0.04 (the default above), 0.028, 0.02
+  hydrostatic:            # mean spacing 0.08, 0.04, 0.028, 0.02 (the default above)
     counts: [[50, 6], [100, 12], [140, 18], [200, 25]]
 lattices:                 # beyond the square lattice: docs/explanation/lattices.md, results/lattices.md
   lattices:               # each lattice with its B0 directions: along a lattice axis / bond, and off it

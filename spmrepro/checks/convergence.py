@@ -275,7 +275,7 @@ def plot(table: dict):
             ax.set_yscale("log")
         ax.set_xlabel(AXES[axis])
         ax.set_ylabel(f"{measure} [{mine[0]['unit']}]")
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=6, framealpha=0.5)
         panel_letter(ax, "abcdefghijklmnopqr"[n], experiment.replace("_", " "))
     return fig
 

@@ -465,9 +465,8 @@ def _particle_ratio(experiment, level):
 
 
 # A run's cost from the cost table's measurement of the same run at the default resolution (simulate.smk),
-# scaled: particles x steps grows as (particle ratio)^(3/2); a hydrostatic run ends when it has relaxed,
-# which takes a time growing as 1/spacing (the drag acts per step), one more factor (ratio)^(1/2).
-COST_EXPONENT = {"hydrostatic": 2.0}
+# scaled: particles x steps grows as (particle ratio)^(3/2) (docs/how-to/convergence.md, "What it costs").
+COST_EXPONENT = 1.5
 
 
 def convergence_cost(rule_name, experiment, level, key):
@@ -477,7 +476,7 @@ def convergence_cost(rule_name, experiment, level, key):
     if not cost:
         return None
     ratio = _particle_ratio(experiment, level)
-    scale = ratio ** COST_EXPONENT.get(experiment, 1.5)
+    scale = ratio ** COST_EXPONENT
     return cost[0] * scale, cost[1] * max(ratio, 1.0), cost[2] * scale
 
 
