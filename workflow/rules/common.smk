@@ -316,11 +316,12 @@ def particle_costs(experiments):
     return costs
 
 
-def particle_priority(rule_name):
-    """The rule's job priority from spmrepro.job_order (PARTICLE_PRIORITY, set in simulate.smk)."""
+def job_priority(priorities, settle, group=lambda wildcards: wildcards.experiment):
+    """A particle rule's job priority, looked up in `priorities` ({(group, run or SETTLE): priority}, from
+    spmrepro.job_order.particle_priorities) under the job's group (its experiment, or experiment/level) and its
+    run, or SETTLE for a settling rule."""
     def priority(wildcards):
-        job = spmrepro.job_order.SETTLE if rule_name == "settle" else wildcards.run
-        return PARTICLE_PRIORITY[(wildcards.experiment, job)]
+        return priorities[(group(wildcards), spmrepro.job_order.SETTLE if settle else wildcards.run)]
     return priority
 
 
@@ -495,13 +496,9 @@ def convergence_costs():
     return costs
 
 
-def convergence_priority(rule_name):
-    """The rule's job priority from spmrepro.job_order over the convergence study's jobs (CONVERGENCE_PRIORITY,
-    set in convergence.smk): the longest chain first, so the slowest run of the finest resolution starts first."""
-    def priority(wildcards):
-        job = spmrepro.job_order.SETTLE if rule_name == "convergence_settle" else wildcards.run
-        return CONVERGENCE_PRIORITY[(f"{wildcards.experiment}/{wildcards.level}", job)]
-    return priority
+def level_group(wildcards):
+    """A convergence job's group for spmrepro.job_order: each resolution is ranked as an experiment of its own."""
+    return f"{wildcards.experiment}/{wildcards.level}"
 
 
 def convergence_mem_mb(wildcards):

@@ -36,7 +36,7 @@ rule convergence_settle:
         "settle {wildcards.experiment} particles ({wildcards.kernel}, count {wildcards.level}) -> {output}"
     params:
         options=lambda w: set_options(_level_sets(w.experiment, w.level, {"kernel": w.kernel})),
-    priority: convergence_priority("convergence_settle")
+    priority: job_priority(CONVERGENCE_PRIORITY, settle=True, group=level_group)
     threads: experiment_threads
     log:
         results_path("logs/convergence_settle/{experiment}/{level}/{kernel}.log"),
@@ -64,7 +64,7 @@ rule convergence_simulate:
     params:
         options=lambda w: set_options(_level_sets(w.experiment, w.level, convergence_runs(w.experiment)[w.run])),
         outdir=lambda wildcards, output: str(Path(output.snapshot).parent),
-    priority: convergence_priority("convergence_simulate")
+    priority: job_priority(CONVERGENCE_PRIORITY, settle=False, group=level_group)
     threads: experiment_threads
     resources:
         mem_mb=convergence_mem_mb,

@@ -62,7 +62,7 @@ rule settle:
         "settle {wildcards.experiment} particles ({wildcards.kernel}) -> {output}"
     params:
         options=settle_options,
-    priority: particle_priority("settle")
+    priority: job_priority(PARTICLE_PRIORITY, settle=True)
     threads: experiment_threads
     resources:
         mem_mb=measured_mem_mb("settle"),
@@ -90,7 +90,7 @@ rule simulate:
     params:
         options=run_options,
         outdir=lambda wildcards, output: str(Path(output.snapshot).parent),
-    priority: particle_priority("simulate")
+    priority: job_priority(PARTICLE_PRIORITY, settle=False)
     threads: experiment_threads
     resources:
         mem_mb=measured_mem_mb("simulate"),
