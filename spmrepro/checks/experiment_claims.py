@@ -253,8 +253,9 @@ def _upstream(run):
 
 def _front_basis(run):
     """The basis of the colliding-flow rows' upstream criterion: the 4 h bound and Fig 9's line width."""
-    return ("4 h: the front of a shock with no waves ahead of it. The slab at "
-            f"{run['plateau_exact']:g} raises an upstream particle's density by 5 % while 1/300 of its kernel's weight "
+    return (f"{AHEAD_H:g} h: the front of a shock with no waves ahead of it. The slab at "
+            f"{run['plateau_exact']:g} raises an upstream particle's density by {100 * DISTURBANCE_LEVEL:g} % while 1/300 "
+            "of its kernel's weight "
             "lies on the slab, out to 1.9 h from it for W_tG; plus one upstream particle spacing (0.83 h, the front's "
             f"granularity) and about one h of shock width. {100 * _visible_line(run):g} %: one line width of Fig 9's "
             f"density axis (0 to {run['plateau_exact']:g}), the smallest deviation the paper's eye could see; a smaller "

@@ -492,13 +492,18 @@ def convergence_costs():
             jobs[spmrepro.job_order.SETTLE] = sum(
                 (convergence_cost("settle", experiment, level, kernel) or (0, 0, 0))[2]
                 for kernel in {convergence_scene(experiment, level, run)["kernel"] for run in convergence_runs(experiment)})
-            costs[f"{experiment}/{level}"] = jobs
+            costs[level_key(experiment, level)] = jobs
     return costs
 
 
+def level_key(experiment, level):
+    """A resolution's group for spmrepro.job_order: each resolution is ranked as an experiment of its own."""
+    return f"{experiment}/{level}"
+
+
 def level_group(wildcards):
-    """A convergence job's group for spmrepro.job_order: each resolution is ranked as an experiment of its own."""
-    return f"{wildcards.experiment}/{wildcards.level}"
+    """A convergence job's group (level_key) from its wildcards."""
+    return level_key(wildcards.experiment, wildcards.level)
 
 
 def convergence_mem_mb(wildcards):
